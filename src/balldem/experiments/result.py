@@ -17,25 +17,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from balldem.model.snapshot import Snapshot  # noqa: F401  (part of the result's contract)
+
 RECORD_DTYPE = np.dtype([
     ("cycle", "i8"), ("time", "f8"), ("axial_strain_pct", "f8"), ("lateral_strain_pct", "f8"),
     ("volumetric_strain_pct", "f8"), ("sigma_x", "f8"), ("sigma_y", "f8"), ("stress_ratio", "f8"),
     ("contacts", "i8"), ("inertial_number", "f8"), ("kinetic_energy", "f8"),
 ])
-
-
-@dataclass
-class Snapshot:
-    """Positions at one recorded moment (for pictures, animations and VTK)."""
-
-    cycle: int
-    axial_strain_pct: float
-    x: np.ndarray
-    y: np.ndarray
-    rotation: np.ndarray
-    platen_y: tuple  # (bottom, top) centre-line y of the platens (consolidation: the packing's extent)
-    contact_pairs: np.ndarray  # (C, 2) disc numbers of the contacts carrying force
-    contact_fn: np.ndarray  # (C,) their normal forces
 
 
 @dataclass

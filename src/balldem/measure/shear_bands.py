@@ -74,7 +74,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from balldem.errors import InputError
-from balldem.experiments.result import Snapshot
+from balldem.model.snapshot import Snapshot
 from balldem.model.validate import real
 
 DEFAULT_GAP_THRESHOLD = 1e-3
