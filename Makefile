@@ -3,8 +3,9 @@ PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed-stamp
+SPHINXOPTS ?= -W --keep-going  # make docs SPHINXOPTS= builds whatever the warnings
 
-.PHONY: demo chapter8 test test-slow bench clean
+.PHONY: demo chapter8 test test-slow bench docs clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -26,6 +27,10 @@ test-slow: $(STAMP)  ## the long physics runs, marked slow
 
 bench: $(STAMP)  ## engine benchmark: disc-steps per second, table and JSON
 	$(BIN)/python benchmarks/bench_engine.py --json out/bench.json
+
+docs: $(STAMP)  ## the API reference (from the docstrings) and the guides as HTML, in out/docs; warnings are errors
+	$(BIN)/sphinx-build $(SPHINXOPTS) -q -b html -c docs/api docs out/docs
+	@echo "out/docs/api/index.html"
 
 clean:
 	rm -rf out .pytest_cache

@@ -1,15 +1,17 @@
 """The output folder of a deck run (thesis 7.3.7, the output channels of BALL).
 
-| file | BALL channel | contents |
-|---|---|---|
-| ``log.txt`` | 2 output file | echo of every command and what it did; PRINT/DUMP/CHECK tables |
-| ``contacts.csv`` | 3 total contacts | non-zero contacts after each CYCLE, GO and PRINT CONT |
-| ``history.csv`` | 4 history | every HISTORY REPEAT cycles: each wall's variables and forces |
-| ``summary.csv`` | 5 stress-ratio/strain summary | one row per GO |
-| ``plots/`` | 7 plot file | the pictures of PLOT |
-| ``record.csv`` | 9 full record | one row every RECORD cycles |
-| ``restart.npz`` | 10 restart | exact restart file (STOP, end of deck, interruption) |
-| ``dump-*.csv`` | — | DUMP: full state of discs |
+================  ================================  ======================================================
+file              BALL channel                      contents
+================  ================================  ======================================================
+``log.txt``       2 output file                     echo of every command and what it did; PRINT/DUMP/CHECK tables
+``contacts.csv``  3 total contacts                  non-zero contacts after each CYCLE, GO and PRINT CONT
+``history.csv``   4 history                         every HISTORY REPEAT cycles: each wall's variables and forces
+``summary.csv``   5 stress-ratio/strain summary     one row per GO
+``plots/``        7 plot file                       the pictures of PLOT
+``record.csv``    9 full record                     one row every RECORD cycles
+``restart.npz``   10 restart                        exact restart file (STOP, end of deck, interruption)
+``dump-*.csv``    —                                 DUMP: full state of discs
+================  ================================  ======================================================
 
 Channel 8 (wall force history) was an empty dummy file in BALL and is not written.
 Columns, units and definitions: ``docs/deck/outputs.md``.  Every CSV row is

@@ -46,11 +46,13 @@ def leussink_wittke_fcc_plane_strain(j0, mu):
 
 
 def leussink_wittke_cph_plane_strain(j0, mu):
-    """Leussink & Wittke (1963) plane-strain strength, cph, eq (3.36):
+    """Leussink & Wittke (1963) plane-strain strength, cph, eq (3.36)::
 
-    sigma1/sigma3 = (2/3) tan j0 (tan j0 + tan rho)/(1 - tan rho tan j0)
-                  + (4/3) tan j0 (tan j0 + tan rho / s)/(1 - 4 tan rho tan j0 / s),
-    s = (1 + 3 sin^2 j0)^(1/2).  Series at j0 = arctan sqrt2: (3.38).
+        sigma1/sigma3 = (2/3) tan j0 (tan j0 + tan rho)/(1 - tan rho tan j0)
+                      + (4/3) tan j0 (tan j0 + tan rho / s)/(1 - 4 tan rho tan j0 / s),
+        s = (1 + 3 sin^2 j0)^(1/2).
+
+    Series at j0 = arctan sqrt2: (3.38).
     Singular at :func:`leussink_wittke_cph_pole` (mu = 0.306 for cph).
     """
     j0 = arr(j0)
