@@ -11,7 +11,43 @@ class BallDemError(Exception):
 
 
 class InputError(BallDemError, ValueError):
-    """An argument has an invalid value. The message names the argument and the value."""
+    """An argument has an invalid value. The message names the argument and the value.
+
+    Besides the message, the error carries what a front end (the deck) needs to
+    word it in its own terms, each field ``None`` or empty where it does not apply:
+
+    argument, reason
+        the name of the argument at fault and the rest of the message:
+        the message is ``f"{argument} {reason}"`` (``"radius must be positive, got -1.0"``).
+    problem, use
+        for a call that cannot do what was asked where another call can: the
+        message is ``f"{problem}; use {use} to change it"``, ``use`` the name of a
+        :class:`balldem.Model` method.
+    type_number, missing, used_by, defined_types
+        for a disc or wall type that lacks properties: the type, the names of its
+        missing properties (:class:`balldem.model.materials.DiscType` fields), what
+        needs them (``"disc"``, ``"wall BOT"``, …) and the types defined at the time
+        (the type itself is not among them when it is not defined at all).
+    """
+
+    def __init__(self, message=None, *, argument=None, reason=None, problem=None, use=None,
+                 type_number=None, missing=(), used_by=None, defined_types=()):
+        if message is None:
+            if argument is not None and reason is not None:
+                message = f"{argument} {reason}"
+            elif problem is not None and use is not None:
+                message = f"{problem}; use {use} to change it"
+            else:
+                message = problem or ""
+        super().__init__(message)
+        self.argument = argument
+        self.reason = reason
+        self.problem = problem
+        self.use = use
+        self.type_number = type_number
+        self.missing = tuple(missing)
+        self.used_by = used_by
+        self.defined_types = tuple(defined_types)
 
 
 class InstabilityError(BallDemError, RuntimeError):

@@ -5,11 +5,66 @@ One entry per command: its word, its parameters with their Fortran types
 the thesis section, a description and an example.  The parser reads decks with
 this table and ``docs/deck/commands.md`` is generated from it
 (``python -m balldem.deck.reference``), so the two cannot drift apart.
+
+A command that is one call of the :class:`balldem.Model` API has a :class:`Call`:
+which method (or property) and which of its arguments each deck parameter is.
+The interpreter applies it as it stands (``Call.apply``); only commands with
+logic of their own have a ``do_*`` method in :mod:`balldem.deck.interpreter`.
+The same mapping names a deck parameter in the deck's messages when the model
+refuses an argument (:attr:`balldem.errors.InputError.argument`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Call:
+    """A command as one call of the :class:`balldem.Model` API.
+
+    method: the method name, or the property name when ``attribute`` is true
+    (then the one argument is assigned to it); args: (deck parameter, API
+    argument) pairs, in the order of the call; a value left out of the deck (an
+    optional parameter, ``None``) is not passed, so the API's default applies.
+    report: ``report(model, values, result)`` gives a line for the run's log after
+    the call, or is ``None``.
+    """
+
+    method: str
+    args: tuple[tuple[str, str], ...] = ()
+    attribute: bool = False
+    report: Callable | None = None
+
+    def keywords(self, values) -> dict:
+        return {arg: values[param] for param, arg in self.args if values.get(param) is not None}
+
+    def apply(self, model, values):
+        """Make the call on ``model`` with the deck's ``values``; returns its result."""
+        kw = self.keywords(values)
+        if self.attribute:
+            (value,) = kw.values()
+            setattr(model, self.method, value)
+            return value
+        return getattr(model, self.method)(**kw)
+
+    def parameter(self, argument: str) -> str | None:
+        """The deck parameter passed as API argument ``argument`` (None if none is)."""
+        for param, arg in self.args:
+            if arg == argument:
+                return param
+        return None
+
+    def python(self) -> str:
+        if self.attribute:
+            return f"model.{self.method} = {self.args[0][0]}"
+        return f"model.{self.method}({', '.join(f'{arg}={param}' for param, arg in self.args)})"
+
+
+def _call(method, *, attribute=False, report=None, **args):
+    """``_call("set_type", ITYPE="type", R="radius")``: deck parameter=API argument."""
+    return Call(method, tuple(args.items()), attribute, report)
 
 
 @dataclass(frozen=True)
@@ -40,6 +95,13 @@ class Command:
     python: str = ""
     extension: bool = False  # not in BALL: a balldem addition
     counts: tuple[int, ...] = ()  # allowed numbers of values, when not every count in between is
+    call: Call | None = None  # the API call the command is, when it is one (python is then derived from it)
+
+    def __post_init__(self):
+        if self.call is not None:
+            if self.python:
+                raise ValueError(f"{self.name}: give call or python, not both (python is derived from call)")
+            object.__setattr__(self, "python", self.call.python())
 
     @property
     def key(self) -> str:
@@ -115,31 +177,31 @@ COMMANDS: tuple[Command, ...] = (
         "RADIUS", "radius of a type", "appendix B",
         (_p("R", "real", "radius (length)"), ITYPE),
         doc="Discs of this type created later get this radius; existing discs of the type change too.",
-        example="RADIUS\n1.0 1", python="model.set_type(ITYPE, radius=R)"),
+        example="RADIUS\n1.0 1", call=_call("set_type", ITYPE="type", R="radius")),
     Command(
         "SHEARSTIFFNESS", "shear stiffness of a type", "appendix B; 6.3",
         (_p("K", "real", "shear spring stiffness (force/length)"), ITYPE),
         doc="Contact stiffness of a pair is the two bodies' stiffnesses in series.",
-        example="SHEARSTIFFNESS\n1.5E6 1", python="model.set_type(ITYPE, shear_stiffness=K)"),
+        example="SHEARSTIFFNESS\n1.5E6 1", call=_call("set_type", ITYPE="type", K="shear_stiffness")),
     Command(
         "NORMALSTIFFNESS", "normal stiffness of a type", "appendix B; 6.3",
         (_p("K", "real", "normal spring stiffness (force/length)"), ITYPE),
         doc="Contact stiffness of a pair is the two bodies' stiffnesses in series.",
-        example="NORMALSTIFFNESS\n1.5E6 1", python="model.set_type(ITYPE, normal_stiffness=K)"),
+        example="NORMALSTIFFNESS\n1.5E6 1", call=_call("set_type", ITYPE="type", K="normal_stiffness")),
     Command(
         "DENSITY", "density of a type", "appendix B",
         (_p("RHO", "real", "mass per unit area (discs have unit thickness)"), ITYPE),
-        example="DENSITY\n1000.0 1", python="model.set_type(ITYPE, density=RHO)"),
+        example="DENSITY\n1000.0 1", call=_call("set_type", ITYPE="type", RHO="density")),
     Command(
         "FRICTION", "coefficient of friction of a type", "appendix B; 6.3",
         (_p("U", "real", "Coulomb coefficient μ"), ITYPE), aliases=("FRICITION",),
         doc="The smaller coefficient of the two bodies in contact is used.  The thesis spells the "
             "word FRICITION once; both spellings are accepted.",
-        example="FRICTION\n0.3 1", python="model.set_type(ITYPE, friction=U)"),
+        example="FRICTION\n0.3 1", call=_call("set_type", ITYPE="type", U="friction")),
     Command(
         "COHESION", "cohesion of a type", "appendix B; 6.3",
         (_p("C", "real", "shear strength of a contact (force)"), ITYPE),
-        example="COHESION\n0.0 1", python="model.set_type(ITYPE, cohesion=C)"),
+        example="COHESION\n0.0 1", call=_call("set_type", ITYPE="type", C="cohesion")),
     Command(
         "DAMPING", "Rayleigh damping parameters", "appendix B; 8.1.1 (eq 8.1)",
         (_p("LMIN", "real", "fraction of critical damping at FMIN"),
@@ -148,7 +210,9 @@ COMMANDS: tuple[Command, ...] = (
          _p("IK", "int", "1: stiffness-proportional (contact) damping off")),
         doc="[C] = α[M] + β[K]; IM = IK = 0 is full Rayleigh damping.  The thesis used 0.5 0.5 0 1 "
             "(global damping only).",
-        example="DAMPING\n0.5 0.5 0 1", python="model.set_damping(LMIN, FMIN, IM, IK)"),
+        example="DAMPING\n0.5 0.5 0 1",
+        call=_call("set_damping", LMIN="lmin", FMIN="fmin", IM="im", IK="ik",
+                   report=lambda m, v, r: f"Rayleigh damping alpha = {m.damping.alpha:.6g}, beta = {m.damping.beta:.6g}")),
     Command(
         "CYCLE", "run calculation cycles", "appendix B; 6.3",
         (_p("N", "int", "number of cycles"),),
@@ -160,21 +224,22 @@ COMMANDS: tuple[Command, ...] = (
         "FRACTION", "time step as a fraction of the critical step", "appendix B",
         (_p("F", "real", "fraction, 0 < F ≤ 1"),),
         doc="Recommended 0.2–0.5 for loose packings, 0.1 (the default) for dense ones.",
-        example="FRACTION\n0.1", python="model.fraction = F"),
+        example="FRACTION\n0.1", call=_call("fraction", attribute=True, F="fraction")),
     Command(
         "XGRAVITY", "gravitational acceleration in x", "appendix B",
         (_p("XG", "real", "acceleration (length/time²)"),),
-        example="XGRAVITY\n0.0", python="model.set_gravity(gx=XG)"),
+        example="XGRAVITY\n0.0", call=_call("set_gravity", XG="gx")),
     Command(
         "YGRAVITY", "gravitational acceleration in y", "appendix B",
         (_p("YG", "real", "acceleration (length/time²)"),),
-        example="YGRAVITY\n-9.81", python="model.set_gravity(gy=YG)"),
+        example="YGRAVITY\n-9.81", call=_call("set_gravity", YG="gy")),
     Command(
         "CREATE", "create one disc", "appendix B; 7.3.1",
         (_p("X", "real", "centre x"), _p("Y", "real", "centre y"), ITYPE),
         doc="The type must have a radius (RADIUS) already; discs are numbered 1, 2, … in order of "
             "creation.",
-        example="CREATE\n5.0 5.0 1", python="model.create_disc(X, Y, ITYPE)"),
+        example="CREATE\n5.0 5.0 1",
+        call=_call("create_disc", X="x", Y="y", ITYPE="type", report=lambda m, v, r: f"disc {r} created")),
     Command(
         "AUTO", "random generation of discs in a box", "appendix B",
         (_p("XL", "real", "box left"), _p("XU", "real", "box right"), _p("YL", "real", "box bottom"),
@@ -188,7 +253,8 @@ COMMANDS: tuple[Command, ...] = (
             "The generator is NumPy's PCG64 seeded with SEED (an integral SEED is used as the "
             "integer, otherwise its 64-bit pattern), so a deck always generates the same discs.",
         example="AUTO\n1.0 19.0 1.0 19.0 50 5000 12345",
-        python="balldem.deck.interpreter.auto_discs(model, XL, XU, YL, YU, N, NTRY, SEED, ITYPE)"),
+        call=_call("auto_discs", XL="xl", XU="xu", YL="yl", YU="yu", N="n", NTRY="ntry", SEED="seed",
+                   ITYPE="type")),
     Command(
         "FORM", "a tight (hexagonal) packing of rows of discs", "appendix B; 7.3.1 (fig 7.1)",
         (_p("NCOLS", "int", "discs in the long rows (≥ 2)"), _p("NROWS", "int", "number of rows"),
@@ -214,18 +280,20 @@ COMMANDS: tuple[Command, ...] = (
             "the given velocities whatever the forces on it.  Its type gives the contact stiffness "
             "and friction.  Velocities are per unit time (not per cycle).",
         example="DEFWALL\nBOTT 10.0 2.0 0.0 8.0 8.0 0.0 0.005 0.0 2",
-        python="model.define_wall(NAME, XC, YC, THETAC, H1, H2, XV, YV, THETAV, ITYPE)"),
+        call=_call("define_wall", NAME="name", XC="xc", YC="yc", THETAC="angle_deg", H1="h1", H2="h2", XV="vx",
+                   YV="vy", THETAV="spin_deg", ITYPE="type",
+                   report=lambda m, v, r: f"wall {m.walls['name'][r]} defined")),
     Command(
         "ALTWALL", "alter the velocities or type of a wall", "appendix B",
         (_p("NAME", "name", "name of an existing wall"), _p("XV", "real", "velocity x"),
          _p("YV", "real", "velocity y"), _p("THETAV", "real", "rotational velocity (degrees/time)"), ITYPE),
         example="ALTWALL\nTOP 0.0 -0.005 0.0 2",
-        python="model.alter_wall(NAME, XV, YV, THETAV, ITYPE)"),
+        call=_call("alter_wall", NAME="name", XV="vx", YV="vy", THETAV="spin_deg", ITYPE="type")),
     Command("ZERO", "set all disc velocities and spins to zero", "appendix B",
-            example="ZERO", python="model.zero_velocities()"),
+            example="ZERO", call=_call("zero_velocities")),
     Command("RESET", "set the rotation of every disc to zero", "appendix B",
             doc="BALL's 'radius vectors' (the marked radius that shows a disc's rotation).",
-            example="RESET", python="model.reset_rotations()"),
+            example="RESET", call=_call("reset_rotations")),
     Command("RETURN", "zero the cycle counter", "appendix B; 7.3.3 (fig 7.3)",
             doc="Time is kept.  The next GO takes the current packing height as the original height of "
                 "its strain (fig 7.3: 'if the total number of previous cycles is zero').  Periodic "

@@ -84,12 +84,24 @@ class TypeTable:
         return out
 
     def require(self, type_number, *names, what="disc"):
-        entry = self.get(type_number)
+        """The type's entry, when it has every property in ``names``; otherwise an
+        :class:`InputError` whose ``type_number``, ``missing``, ``used_by`` (``what``)
+        and ``defined_types`` say what is lacking (all of ``names`` for a type that
+        is not defined at all)."""
+        defined = tuple(sorted(self.types))
+        try:
+            entry = self.types.get(int(type_number))
+        except (TypeError, ValueError):
+            entry = None
+        if entry is None:
+            raise InputError(f"type {type_number!r} is not defined; defined types: {list(defined) or 'none'}",
+                             type_number=type_number, missing=names, used_by=what, defined_types=defined)
         missing = [n for n in names if getattr(entry, n) is None]
         if missing:
             raise InputError(
                 f"type {type_number} (used by a {what}) has no {', '.join(missing)} defined; "
-                f"set it with set_type({type_number}, {missing[0]}=...)")
+                f"set it with set_type({type_number}, {missing[0]}=...)",
+                type_number=type_number, missing=missing, used_by=what, defined_types=defined)
         return entry
 
     def pair_tables(self):

@@ -1,10 +1,15 @@
-"""Generation of packings (thesis 7.3.1, fig 7.1; BALL's AUTO)."""
+"""Generation of packings (thesis 7.3.1, fig 7.1; BALL's AUTO: :func:`auto_positions`)."""
 
 from __future__ import annotations
 
 import math
+import numbers
+import struct
 
 import numpy as np
+
+from balldem.errors import InputError
+from balldem.model.validate import integer, real
 
 
 def hexagonal_rows(ncols, nrows, r, x0=0.0, y0=0.0):
@@ -64,3 +69,55 @@ def random_discs(rng, xl, xu, yl, yu, n, ntry, r, existing_x, existing_y, existi
             pr.append(r)
             accepted.append((x, y))
     return np.array(accepted).reshape(-1, 2)
+
+
+def auto_seed(seed) -> int:
+    """The integer that seeds AUTO's generator (NumPy's PCG64) from BALL's SEED, a
+    real: an integral SEED is that integer, any other its IEEE-754 64-bit pattern
+    read as a signed integer; the absolute value of either.  So 42, 42.0 and −42
+    give the same discs, and every real seed a reproducible sequence."""
+    if isinstance(seed, numbers.Integral) and not isinstance(seed, bool):
+        key = int(seed)
+    else:
+        value = real("seed", seed)
+        key = int(value) if value.is_integer() else struct.unpack("<q", struct.pack("<d", value))[0]
+    return abs(key)
+
+
+def auto_positions(xl, xu, yl, yu, n, ntry, seed, radius, existing_x=(), existing_y=(), existing_r=(), room=None):
+    """BALL's AUTO on plain arrays: the centres (an (m, 2) array, m ≤ n) of up to
+    ``n`` discs of ``radius`` at uniformly random positions in the box
+    xl ≤ x ≤ xu, yl ≤ y ≤ yu, trying at most ``ntry`` positions and keeping each one
+    that overlaps neither an existing disc (centres ``existing_x``, ``existing_y``,
+    radii ``existing_r``) nor one kept before it.  ``room`` (how many more discs a
+    limit allows) caps ``n``.  The generator is NumPy's PCG64 seeded with
+    ``auto_seed(seed)`` (:func:`auto_seed`), so the same arguments give the same centres.
+    Raises :class:`InputError`, naming the argument, for a box without area, a
+    negative count or a radius that is not positive."""
+    xl, xu, yl, yu = (real(nm, v) for nm, v in (("xl", xl), ("xu", xu), ("yl", yl), ("yu", yu)))
+    if not xu > xl:
+        raise InputError(argument="xu", reason=f"must be greater than the left edge of the box ({xl!r}), got {xu!r}")
+    if not yu > yl:
+        raise InputError(argument="yu", reason=f"must be greater than the bottom edge of the box ({yl!r}), got {yu!r}")
+    n = integer("n", n, minimum=0)
+    ntry = integer("ntry", ntry, minimum=0)
+    if room is not None:
+        n = min(n, max(int(room), 0))
+    radius = real("radius", radius, positive=True)
+    rng = np.random.default_rng(auto_seed(seed))
+    return random_discs(rng, xl, xu, yl, yu, n, ntry, radius, np.asarray(existing_x, float),
+                        np.asarray(existing_y, float), np.asarray(existing_r, float))
+
+
+def boundary_discs(model, numbers):
+    """Row-end discs (horizontally constrained), the bottom and top rows (vertically
+    constrained) and the four corner discs (bottom left, bottom right, top right,
+    top left) of a FORM packing (thesis 7.3.1, 7.3.2, fig 7.1)."""
+    d = model.discs[np.asarray(numbers) - 1]
+    r = d["radius"].max()
+    rows = np.round((d["y"] - d["y"].min()) / (math.sqrt(3.0) * r)).astype(int)
+    nrows = rows.max() + 1
+    left = [numbers[rows == k][np.argmin(d["x"][rows == k])] for k in range(nrows)]
+    right = [numbers[rows == k][np.argmax(d["x"][rows == k])] for k in range(nrows)]
+    return (np.array(left + right), np.concatenate([numbers[rows == 0], numbers[rows == nrows - 1]]),
+            (left[0], right[0], right[-1], left[-1]))
