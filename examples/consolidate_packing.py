@@ -7,6 +7,7 @@ Run:  .venv/bin/python examples/consolidate_packing.py
 import balldem
 from balldem.experiments.consolidation import boundary_discs
 from balldem.theory import hexagonal_discs
+from balldem import measure
 
 K, SIGMA = 1.5e6, 4000.0
 
@@ -20,10 +21,10 @@ m.set_boundary_stress(SIGMA, SIGMA)
 m.set_damping(0.5, 20.0, 0, 1)                           # global damping near the packing's modes
 m.fraction = 0.2
 
-w0, h0 = m.packing_dimensions()
+w0, h0 = measure.packing_dimensions(m)
 m.cycle(20_000)
-w, h = m.packing_dimensions()
-print("stress tensor:\n", m.stress())
+w, h = measure.packing_dimensions(m)
+print("stress tensor:\n", measure.stress_tensor(m))
 print(f"strain x {1 - w / w0:.5f}, y {1 - h / h0:.5f}; "
       f"theory (8.21, infinite packing) {hexagonal_discs.consolidation_strain(SIGMA, K):.5f}")
-print("contacts carrying force:", m.contact_count())
+print("contacts carrying force:", measure.contact_count(m))

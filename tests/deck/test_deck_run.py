@@ -23,7 +23,8 @@ from deck_texts import BIAXIAL, HEAD
 
 def state_arrays(model):
     arrays, meta = model.state_dict()
-    out = {k: meta[k] for k in ("n", "cycles", "fraction", "gravity", "wall_names")}
+    out = {k: meta[k] for k in ("cycles", "fraction", "gravity")}
+    out["n"], out["wall_names"] = meta["discs"]["n"], meta["walls"]["names"]
     out["time"] = model.time
     return arrays, out
 
@@ -96,8 +97,11 @@ def test_outputs(tmp_path, biaxial_text):
     out = tmp_path / "run"
     res = run_deck(text, out=out)
     names = sorted(p.name for p in out.iterdir())
-    assert names == ["contacts.csv", "dump-001-c0000200.csv", "history.csv", "log.txt", "plots", "record.csv",
-                     "restart.npz", "summary.csv"]
+    assert names == ["contacts.csv", "dump-001-c0000200.csv", "history.csv", "log.txt", "plots",
+                     "record.columns.json", "record.csv", "restart.npz", "summary.columns.json", "summary.csv"]
+    defs = json.loads((out / "record.columns.json").read_text())
+    assert set(defs["columns"]) == set(read_csv(out / "record.csv")[0]) and all(defs["columns"].values())
+    assert defs["conventions"] == {"platen_width": "W+D", "strain": "engineering"}
     summary = read_csv(out / "summary.csv")
     assert [r["go"] for r in summary] == ["1", "2", "3"]
     assert [r["cycle"] for r in summary] == ["150", "100", "200"]
@@ -192,7 +196,7 @@ def test_restart_file_is_written_atomically(tmp_path, head_text, monkeypatch):
         fh.write(b"PK\x03\x04 partial")
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(ck.np, "savez", broken_savez)
+    monkeypatch.setattr(np, "savez", broken_savez)
     with pytest.raises(DeckError, match="previous restart file is kept"):
         run_deck("RESTART\nCYCLE 20\nSTOP\n", out=out)
     assert (out / "restart.npz").read_bytes() == before
@@ -236,7 +240,22 @@ DECK_ERRORS = [
     ("CYCEL 10\n", "deck.ball:28: unknown command 'CYCEL'; did you mean CYCLE?"),
     ("CYCLE 10 20\n", "deck.ball:28: CYCLE expects N, got 2 values (too many)"),
     ("CYCLE\nten\n", "deck.ball:29: CYCLE: N must be an integer, got 'ten'"),
-    ("CREATE\n2 2 3\n", "deck.ball:28: CREATE: type 3 has no radius; define it first with RADIUS R 3"),
+    ("CREATE\n2 2 3\n", "deck.ball:28: CREATE: type 3 is not defined (defined types: 1, 2); a disc needs its "
+     "radius: define it with RADIUS R 3"),
+    ("DENSITY 1000 3\nCREATE 2 2 3\n", "deck.ball:29: CREATE: type 3 (used by a disc) has no radius defined; "
+     "define it with RADIUS R 3"),
+    ("AUTO 1 19 1 19 5 50 7 4\n", "deck.ball:28: AUTO: type 4 is not defined (defined types: 1, 2); a disc needs "
+     "its radius: define it with RADIUS R 4"),
+    ("AUTO 5 1 1 19 5 50 7\n", "deck.ball:28: AUTO: XU must be greater than the left edge of the box (5.0), got 1.0"),
+    ("AUTO 1 19 9 9 5 50 7\n", "deck.ball:28: AUTO: YU must be greater than the bottom edge of the box (9.0), got 9.0"),
+    ("AUTO 1 19 1 19 -5 50 7\n", "deck.ball:28: AUTO: N must be at least 0, got -5"),
+    ("CREATE 25 2 1\n", "deck.ball:28: CREATE: disc centre (25.0, 2.0) is outside the working space"),
+    ("FRACTION -0.5\n", "deck.ball:28: FRACTION: F must be positive, got -0.5"),
+    ("DAMPING -0.5 0.5 0 1\n", "deck.ball:28: DAMPING: LMIN must not be negative, got -0.5"),
+    ("FRICTION -0.1 1\n", "deck.ball:28: FRICTION: U must not be negative, got -0.1"),
+    ("COHESION 1 0\n", "deck.ball:28: COHESION: ITYPE must be at least 1, got 0"),
+    ("DEFWALL A 1 1 0 -1 1 0 0 0 2\n", "deck.ball:28: DEFWALL: H1 must not be negative, got -1.0"),
+    ("DEFWALL A 1 1 0 1 1 0 0 0 2\nALTWALL A 0 0 0 0\n", "deck.ball:29: ALTWALL: ITYPE must be at least 1, got 0"),
     ("ALTWALL\nWALL 0 0 0 1\n", "deck.ball:28: ALTWALL: no wall named 'WALL'; walls defined: none"),
     ("VERTICALLY CONSTRAINED DISCS\n2 1 19\n", "deck.ball:28: VERTICALLY: disc 19 does not exist; discs are numbered 1 to 18"),
     ("SPIN CONSTRAINED DISCS\n1 0\n", "deck.ball:28: SPIN: disc 0 does not exist"),
@@ -251,7 +270,9 @@ DECK_ERRORS = [
      "normal_stiffness, shear_stiffness defined; define them with DENSITY RHO 5, NORMALSTIFFNESS K 5, SHEARSTIFFNESS K 5"),
     ("ISET\n1 2 3\n", "deck.ball:28: ISET is refused"),
     ("DUMP 5 2\n", "deck.ball:28: DUMP: needs 1 <= N1 <= N2 <= 18"),
-    ("RADIUS -1 1\n", "deck.ball:28: RADIUS: radius must be positive, got -1.0"),
+    ("RADIUS -1 1\n", "deck.ball:28: RADIUS: R must be positive, got -1.0"),
+    ("DEFWALL A 1 1 0 1 1 0 0 0 3\nCYCLE 1\n", "deck.ball:29: CYCLE: type 3 is not defined (defined types: 1, 2); "
+     "a wall A needs its normal_stiffness, shear_stiffness: define them with NORMALSTIFFNESS K 3, SHEARSTIFFNESS K 3"),
     ("PLATTEN 4000 1 4 15 18 7\nCYCLE 1\n", "deck.ball:28: PLATTEN: type 7 is not defined"),
 ]
 

@@ -35,6 +35,6 @@ def test_deck_and_biaxial_protocol_bit_identical(tmp_path):
     # the deck's velocity is the repr of biaxial's 0.001 / dt
     assert t.m.walls["vy"][0] == d.walls["vy"][0] == 0.001 / t.m.timestep
     a, b = t.m.state_dict()[0], d.state_dict()[0]
-    for key in ("_D", "_pfs", "_pfn", "_wc_fs", "_wc_fn", "walls"):
+    for key in ("discs_D", "contacts_pfs", "contacts_pfn", "contacts_wall_fs", "contacts_wall_fn", "walls"):
         assert np.array_equal(a[key], b[key]), key
     assert t.m.cycles == d.cycles and t.m.time == d.time

@@ -17,6 +17,7 @@ import numpy as np
 
 from balldem.experiments.result import RECORD_DTYPE, BiaxialResult, Snapshot
 from balldem.model.packing import hexagonal_rows
+from balldem import measure
 
 SQ3 = math.sqrt(3.0)
 
@@ -119,7 +120,7 @@ def real_result(ncols=6, nrows=5, velocity=0.1, cycles=3000, every=100, snapshot
         wd = float((d["x"] + d["radius"]).max() - (d["x"] - d["radius"]).min())
         ev = 100.0 * (1.0 - wd * (w["yc"][1] - w["yc"][0]) / (w0 * h0))
         rows.append((m.cycles, m.time, e, 100.0 * (1.0 - wd / w0), ev, sigma, sy, sy / sigma, len(c), 0.0,
-                     m.kinetic_energy()))
+                     measure.kinetic_energy(m)))
         i, j = pairs[:, 0] - 1, pairs[:, 1] - 1
         gaps.append(np.hypot(d["x"][j] - d["x"][i], d["y"][j] - d["y"][i]) - rad[i] - rad[j])
         f = np.zeros(len(pairs))

@@ -4,10 +4,11 @@ import numpy as np
 import pytest
 
 from tests.model.gas import gas_model
+from balldem import measure
 
 
 def total_energy(m):
-    return m.kinetic_energy() + m.strain_energy()
+    return measure.kinetic_energy(m) + measure.strain_energy(m)
 
 
 def energy_error(seed, fraction, cycles):
@@ -40,14 +41,14 @@ def test_momentum_conserved_without_walls():
     for k in range(m.n):
         m.set_velocity(k + 1, vx=-(d["x"][k] - xc) + rng.normal(0, 1), vy=-(d["y"][k] - yc) + rng.normal(0, 1),
                        spin=rng.normal(0, 2))
-    p0 = np.array(m.momentum())
+    p0 = np.array(measure.momentum(m))
     touching = []
-    m.attach(lambda mm: touching.append(sum(mm.contact_count())), 10)
+    m.attach(lambda mm: touching.append(sum(measure.contact_count(mm))), 10)
     m.cycle(20000)
     assert sum(touching) > 200  # the discs really collided (with friction, so spins changed)
     d = m.discs
     assert np.any(d["spin"] != 0)
-    p1 = np.array(m.momentum())
+    p1 = np.array(measure.momentum(m))
     scale = np.sum(d["mass"] * np.hypot(d["vx"], d["vy"]))
     # linear momentum: pair forces are equal and opposite, summed exactly -> round-off
     assert np.all(np.abs(p1[:2] - p0[:2]) < 1e-10 * scale)
@@ -61,7 +62,7 @@ def test_collisions_happen_in_gas():
     seen = 0
     for _ in range(40):
         m.cycle(250)
-        seen += sum(m.contact_count())
+        seen += sum(measure.contact_count(m))
     assert seen > 0
 
 
@@ -74,9 +75,9 @@ def test_energy_balance_closes(friction, damping):
         m.set_damping(*damping)
     m.set_gravity(0.0, -2.0)
     m.alter_wall("TOP", vy=-0.2)  # a moving wall does work
-    m.start_energy_tracking()
+    measure.start_energy_tracking(m)
     m.cycle(60000)
-    e = m.energy()
+    e = measure.energy_balance(m)
     assert e["work_in"] != 0.0
     if friction:
         assert e["friction"] > 0

@@ -4,6 +4,7 @@ measurements it stands for, and it does not disturb the run."""
 import numpy as np
 
 from tests.model.gas import gas_model
+from balldem import measure
 
 
 def run(with_history):
@@ -11,8 +12,8 @@ def run(with_history):
     m.set_gravity(0, -3.0)
     m.alter_wall("TOP", vy=-0.3)
     rows = []
-    m.attach(lambda mm: rows.append((mm.cycles, mm.time, *mm.stress_sum().ravel(), *mm.contact_count(),
-                                     mm.kinetic_energy(), *mm.walls["fy"], *mm.walls["yc"])), 1)
+    m.attach(lambda mm: rows.append((mm.cycles, mm.time, *measure.stress_sum(mm).ravel(), *measure.contact_count(mm),
+                                     measure.kinetic_energy(mm), *mm.walls["fy"], *mm.walls["yc"])), 1)
     if with_history:
         m.start_history()
     m.cycle(4000)

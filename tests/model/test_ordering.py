@@ -4,10 +4,13 @@ unchanged (balldem.model.ordering)."""
 import math
 
 import numpy as np
+
+from balldem.model.stepper import Stepper
 import pytest
 
 from balldem import Model
 from balldem.model.packing import hexagonal_rows
+from balldem import measure
 
 
 def compressed_packing(shuffle, ncols=36, nrows=35):
@@ -34,12 +37,12 @@ def by_creation(m, order):
 
 def test_numbers_stay_with_their_discs():
     m, order = compressed_packing(shuffle=True)
-    assert m.n > m.REORDER_MIN_DISCS
+    assert m.n > Stepper.REORDER_MIN_DISCS
     x0 = m.discs["x"].copy()
     inner = int(np.nonzero(~m.discs["fix_x"])[0][0]) + 1
     m.set_velocity(inner, vx=0.5)
     m.cycle(1)
-    assert m._sorted and np.any(m._order[:m.n] != np.arange(m.n))  # the arrays were re-sorted
+    assert m.state.discs.sorted and np.any(m.state.discs.order[:m.n] != np.arange(m.n))  # the arrays were re-sorted
     d = m.discs
     assert np.array_equal(d["number"], np.arange(1, m.n + 1))
     assert np.all(np.abs(d["x"] - x0) < 1e-3)  # each number is still its disc
@@ -95,7 +98,7 @@ def test_stress_boundary_survives_reordering():
     m.set_local_damping(0.7)
     m.fraction = 0.2
     m.cycle(6000)
-    s = m.stress()
+    s = measure.stress_tensor(m)
     assert s[0, 0] / s[1, 1] == pytest.approx(1.0, abs=1e-9)
     assert s[0, 0] == pytest.approx(4000.0, rel=1e-9)
-    assert math.isclose(m.packing_dimensions()[1], 40 * math.sqrt(3) * (1 - 3.0e-3), rel_tol=2e-3)
+    assert math.isclose(measure.packing_dimensions(m)[1], 40 * math.sqrt(3) * (1 - 3.0e-3), rel_tol=2e-3)

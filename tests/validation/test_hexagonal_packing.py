@@ -9,6 +9,7 @@ import pytest
 from balldem import Model
 from balldem.theory import hexagonal_discs as hexa
 from tests.validation.hexagonal import K, SIGMA, consolidated, platen_test
+from balldem import measure
 
 
 def test_affine_strain_reproduces_8_21():
@@ -22,8 +23,9 @@ def test_affine_strain_reproduces_8_21():
     eps_y, eps_x = 2e-4, 5e-5  # compression positive
     d = m.discs
     xc, yc = d["x"].mean(), d["y"].mean()
-    m._D[0, :m.n] = xc + (d["x"] - xc) * (1 - eps_x)
-    m._D[1, :m.n] = yc + (d["y"] - yc) * (1 - eps_y)
+    discs = m.state.discs  # FORM order: slot k is disc k + 1
+    discs.x[:] = xc + (d["x"] - xc) * (1 - eps_x)
+    discs.y[:] = yc + (d["y"] - yc) * (1 - eps_y)
     m.fix(np.arange(1, m.n + 1), x=True, y=True, spin=True)
     m.cycle(1)
     c = m.contacts
@@ -59,7 +61,7 @@ def interior_strain(m, x0, y0, half=5.0):
 
 def test_isotropic_consolidation_stress_ratio_exactly_one():
     m = consolidated(9, 11)
-    s = m.stress()  # over the area W·H of the boundary definition
+    s = measure.stress_tensor(m)  # over the area W·H of the boundary definition
     assert s[0, 0] / s[1, 1] == pytest.approx(1.0, abs=1e-9)
     assert s[0, 0] == pytest.approx(SIGMA, rel=1e-9)
     assert s[1, 1] == pytest.approx(SIGMA, rel=1e-9)

@@ -5,35 +5,30 @@ The interpreter adds no physics; it holds the run's own settings (history, plot
 and record intervals, plot window, the GO strain reference and the plattens)
 and writes the outputs (:mod:`balldem.deck.outputs`).
 
-Stress and strain of GO and RECORD (thesis 7.3.3, fig 7.3, 8.1):
-
-* σx, σy are the xx and yy components of :meth:`Model.stress` (the average
-  contact stress tensor, compression positive) over its default area, the W·H of
-  the stress-controlled boundary; in equilibrium σx equals HSTRESS exactly.  The
-  stress ratio is σy/σx (thesis 8.1: the stress on the plattens over the cell
-  stress).  ``platen_force`` is the mean of the magnitudes of the vertical forces
-  on the two plattens.
-* width and height are the extent of the four corner discs (the distance of their
-  centres plus their radii, as fig 7.3's "Y distance between end discs + 2·radius");
-  once plattens exist the height is the gap between them.  The original width
-  and height are taken, the same way, by the first GO when the cycle counter is
-  zero (after START or RETURN), so the axial strain after PLATTEN and RETURN is
-  the change of the platen gap against the gap at RETURN (thesis 7.3.3).
-* strains are engineering strains in per cent, compression positive: axial
-  100·(H0 − H)/H0, lateral 100·(W0 − W)/W0, volumetric (area) 100·(1 − W·H/(W0·H0)).
+Stress and strain of GO, RECORD and the summary (thesis 7.3.3, fig 7.3, 8.1) are
+:func:`balldem.measure.sample_row`, the same definitions ``biaxial()`` records
+(``docs/measurements.md``; each file has a ``.columns.json`` beside it naming
+them): σx the average contact stress over the stress-boundary area, σy the mean
+platen force over W + D̄ once platens exist (before: the contact stress), width W
+between the side centre lines of the stress-controlled boundary, height the
+platen gap (before platens: the boundary height), engineering strains against the
+dimensions the first GO takes when the cycle counter is zero (after START or
+RETURN), so that the axial strain after PLATTEN and RETURN is the change of the
+platen gap against the gap at RETURN (thesis 7.3.3).  GO's corner discs N1–N4 are
+checked; the dimensions come from the boundary lists, as the boundary forces do.
 """
 
 from __future__ import annotations
 
 import math
-import re
-import struct
 import time
 from pathlib import Path
 
 import numpy as np
 
+from balldem.deck.commands import COMMANDS
 from balldem.deck.outputs import RunFolder, format_table
+from balldem.deck.writers import DeckOutputs, InterruptRequested
 from balldem.deck.parser import SPIN_ALL, Deck, Statement
 from balldem.errors import BallDemError, DeckError, InputError, RestartError
 
@@ -42,50 +37,56 @@ STATE_VERSION = 1
 PLATEN_NAMES = ("BOT", "TOP")
 
 
-_PROPERTY_COMMANDS = {"radius": "RADIUS R", "density": "DENSITY RHO", "normal_stiffness": "NORMALSTIFFNESS K",
-                      "shear_stiffness": "SHEARSTIFFNESS K"}
+def _command_of(method):
+    """The command that is the API call ``method`` (ALTWALL for alter_wall), or None."""
+    for c in COMMANDS:
+        if c.call is not None and c.call.method == method:
+            return c
+    return None
 
 
-def deck_wording(message: str) -> str:
-    """Engine messages advise Python calls; in a deck, name the commands instead."""
-    m = re.search(r"has no ([\w, ]+) defined; set it with set_type\((\d+), \w+=\.\.\.\)", message)
-    if m:
-        names = [n.strip() for n in m.group(1).split(",")]
-        if all(n in _PROPERTY_COMMANDS for n in names):
-            cmds = ", ".join(f"{_PROPERTY_COMMANDS[n]} {m.group(2)}" for n in names)
-            message = (message[:m.start()] + f"has no {m.group(1)} defined; define "
-                       f"{'it' if len(names) == 1 else 'them'} with {cmds}" + message[m.end():])
-    return message.replace("use alter_wall to change it", "use ALTWALL to change it")
+def _property_commands():
+    """Type property -> the words that set it, from the table: radius -> "RADIUS R"."""
+    out = {}
+    for c in COMMANDS:
+        if c.call is not None and c.call.method == "set_type":
+            for param, arg in c.call.args:
+                if arg != "type":
+                    out[arg] = f"{c.name} {param}"
+    return out
 
 
-class Interrupted(BaseException):
-    """Raised from inside cycling when SIGINT/SIGTERM asked the run to stop."""
-
-    def __init__(self, signum):
-        super().__init__(signum)
-        self.signum = signum
+PROPERTY_COMMANDS = _property_commands()
 
 
-def auto_discs(model, xl, xu, yl, yu, n, ntry, seed, type=1):
-    """BALL's AUTO: up to ``n`` discs of ``type`` at random non-overlapping centres in
-    the box, trying ``ntry`` positions; returns the numbers of the discs created."""
-    from balldem.model.packing import random_discs
+def deck_message(exc: BallDemError, statement: Statement) -> str:
+    """The message of a model error as a deck user needs it: the command's own
+    parameter names and the commands to use, built from the error's fields
+    (:class:`balldem.errors.InputError`) and the command table."""
+    if not isinstance(exc, InputError):
+        return str(exc)
+    if exc.type_number is not None and exc.missing and all(p in PROPERTY_COMMANDS for p in exc.missing):
+        t = exc.type_number
+        cmds = ", ".join(f"{PROPERTY_COMMANDS[p]} {t}" for p in exc.missing)
+        pronoun = "it" if len(exc.missing) == 1 else "them"
+        if t in exc.defined_types:
+            return (f"type {t} (used by a {exc.used_by}) has no {', '.join(exc.missing)} defined; "
+                    f"define {pronoun} with {cmds}")
+        return (f"type {t} is not defined (defined types: {', '.join(map(str, exc.defined_types)) or 'none'}); "
+                f"a {exc.used_by} needs its {', '.join(exc.missing)}: define {pronoun} with {cmds}")
+    if exc.use is not None and exc.problem is not None:
+        command = _command_of(exc.use)
+        if command is not None:
+            return f"{exc.problem}; use {command.name} to change it"
+    call = statement.command.call
+    if exc.argument is not None and exc.reason is not None and call is not None:
+        param = call.parameter(exc.argument)
+        if param is not None:
+            return f"{param} {exc.reason}"
+    return str(exc)
 
-    if not (xu > xl and yu > yl):
-        raise InputError(f"the box must have XL < XU and YL < YU, got {xl}, {xu}, {yl}, {yu}")
-    if n < 0 or ntry < 0:
-        raise InputError(f"N and NTRY must not be negative, got {n}, {ntry}")
-    entry = model.types.types.get(int(type))
-    if entry is None or entry.radius is None:
-        raise InputError(f"type {type} has no radius; define it first with RADIUS R {type}")
-    seed = float(seed)
-    key = int(seed) if seed.is_integer() else struct.unpack("<q", struct.pack("<d", seed))[0]
-    rng = np.random.default_rng(abs(key))
-    d = model.discs
-    xy = random_discs(rng, xl, xu, yl, yu, int(n), int(ntry), float(entry.radius), d["x"], d["y"], d["radius"])
-    if xy.shape[0] == 0:
-        return np.zeros(0, np.int64)
-    return model.create_discs(xy[:, 0], xy[:, 1], type)
+
+Interrupted = InterruptRequested  # the name run_deck catches
 
 
 def form_origin(width, height, ncols, nrows, radius):
@@ -131,45 +132,6 @@ class RunState:
         return s
 
 
-class _Dispatcher:
-    """One observer on the model that runs the periodic outputs at multiples of
-    their intervals and checks for an interrupt request between kernel calls.
-    Observers only split the cycling into chunks, which does not change the results."""
-
-    def __init__(self, interp):
-        self.interp = interp
-        self.handle = None
-        self.model = None
-        self.check = 200  # cycles between interrupt checks, adapted to about 0.25 s
-        self.last = time.perf_counter()
-
-    def arm(self, model):
-        if self.model is not None and self.handle is not None:
-            self.model.detach(self.handle)
-        self.model = model
-        interval = self.check
-        for n in self.interp.intervals():
-            interval = min(interval, n - model.cycles % n)
-        self.handle = model.attach(self._fire, max(1, interval))
-
-    def disarm(self):
-        if self.model is not None and self.handle is not None:
-            self.model.detach(self.handle)
-        self.handle = None
-
-    def _fire(self, model):
-        now = time.perf_counter()
-        if now - self.last < 0.1:
-            self.check = min(self.check * 2, 1 << 20)
-        elif now - self.last > 0.5:
-            self.check = max(self.check // 2, 1)
-        self.last = now
-        self.interp.periodic(model)
-        self.arm(model)
-        if self.interp.interrupt is not None:
-            raise Interrupted(self.interp.interrupt)
-
-
 class Interpreter:
     def __init__(self, folder: RunFolder, *, deck_dir=None, threads=None, progress=None, restart_override=None):
         self.out = folder
@@ -179,7 +141,7 @@ class Interpreter:
         self.restart_override = restart_override
         self.model = None
         self.state = RunState()
-        self.dispatcher = _Dispatcher(self)
+        self.outputs = DeckOutputs(self)
         self.interrupt = None
         self.stopped = False
         self.restart_written = None
@@ -195,87 +157,73 @@ class Interpreter:
             except DeckError:
                 raise
             except BallDemError as exc:
-                raise DeckError(f"{st.where}: {st.name}: {deck_wording(str(exc))}") from None
+                raise DeckError(f"{st.where}: {st.name}: {deck_message(exc, st)}") from None
         if not self.stopped:
             self.out.log("end of deck: stopping as STOP does")
             self.stop()
         return "stopped"
 
     def execute(self, st: Statement, first=False):
-        handler = getattr(self, "do_" + st.name.lower())
+        """A command with logic of its own runs its ``do_*`` method; any other is the
+        API call its table entry gives (:class:`balldem.deck.commands.Call`)."""
         if self.model is None and st.name not in ("START", "RESTART"):
             raise DeckError(f"{st.where}: {st.name} before START")
-        handler(st, first) if st.name in ("RESTART",) else handler(st)
+        handler = getattr(self, "do_" + st.name.lower(), None)
+        if handler is not None:
+            handler(st, first) if st.name in ("RESTART",) else handler(st)
+        elif st.command.call is not None:
+            self.apply(st)
+        else:  # pragma: no cover - tests/deck/test_deck_table.py checks that every command has one or the other
+            raise DeckError(f"{st.where}: {st.name}: no way to run this command (an error in balldem)")
+
+    def apply(self, st: Statement):
+        """Make the statement's API call on the model; log its report; return its result."""
+        call = st.command.call
+        result = call.apply(self.model, st.values)
+        if call.report is not None:
+            self.say(call.report(self.model, st.values, result))
+        return result
 
     def say(self, text):
         self.out.log("    " + str(text).replace("\n", "\n    "))
 
-    def intervals(self):
-        return [n for n in (self.state.history_interval, self.state.plot_interval, self.state.record_interval) if n]
-
-    def periodic(self, model):
-        c = model.cycles
-        s = self.state
-        if s.history_interval and c % s.history_interval == 0:
-            self.write_history()
-        if s.record_interval and c % s.record_interval == 0:
-            self.out.record.write(self.measure())
-        if s.plot_interval and c % s.plot_interval == 0:
-            self.plot()
-
     def cycle(self, n):
-        self.dispatcher.arm(self.model)
         self.model.cycle(n, progress=self.progress)
 
-    # ------------------------------------------------------------------ measures
-    def corner_dimensions(self, corners):
-        d = self.model.discs
-        idx = np.asarray(corners, np.int64) - 1
-        x, y, r = d["x"][idx], d["y"][idx], d["radius"][idx]
-        return float((x + r).max() - (x - r).min()), float((y + r).max() - (y - r).min())
-
-    def platen_walls(self):
-        w = self.model.walls
-        if self.state.platens:
-            sel = [k for k in range(w.size) if w["name"][k] in self.state.platens]
-            if len(sel) == 2:
-                return w[sel]
-        if w.size >= 2:
-            return w[:2]
-        return None
-
-    def platen_gap(self, walls):
-        a, b = walls[0], walls[1]
-        t = math.radians(float(a["angle_deg"]))
-        nx, ny = -math.sin(t), math.cos(t)
-        return abs((float(b["xc"]) - float(a["xc"])) * nx + (float(b["yc"]) - float(a["yc"])) * ny)
+    def write_record(self):
+        self.out.record.write(self.measure())
 
     def measure(self) -> dict:
+        # the deck's definitions before issue 8 (corner extent, contact σyy), kept for one commit
+        from balldem import measure as M
+
         m = self.model
         row = {"cycle": m.cycles, "time": m.time}
-        ndd, ndw = m.contact_count()
+        ndd, ndw = M.contact_count(m)
         row["disc_contacts"], row["wall_contacts"] = ndd, ndw
-        s = m.stress()
+        s = M.stress_tensor(m)
         sx, sy = float(s[0, 0]), float(s[1, 1])
         row["sigma_x"], row["sigma_y"] = sx, sy
         row["stress_ratio"] = sy / sx if sx != 0.0 else math.nan
-        walls = self.platen_walls()
-        if walls is not None:
-            row["platen_force"] = 0.5 * (abs(float(walls[0]["fy"])) + abs(float(walls[1]["fy"])))
+        w = m.walls
+        if w.size >= 2:
+            row["platen_force"] = 0.5 * (abs(float(w[-2]["fy"])) + abs(float(w[-1]["fy"])))
         if self.state.corners:
-            w, h = self.corner_dimensions(self.state.corners)
-            if walls is not None:
-                h = self.platen_gap(walls)
-            row["width"], row["height"] = w, h
+            wd, h = M.corner_extent(m, self.state.corners)
+            if w.size >= 2:
+                h = M.platen_gap(m)
+            row["width"], row["height"] = wd, h
             if self.state.reference:
                 w0, h0 = self.state.reference
                 row["axial_strain_pct"] = 100.0 * (h0 - h) / h0
-                row["lateral_strain_pct"] = 100.0 * (w0 - w) / w0
-                row["volumetric_strain_pct"] = 100.0 * (1.0 - (w * h) / (w0 * h0))
+                row["lateral_strain_pct"] = 100.0 * (w0 - wd) / w0
+                row["volumetric_strain_pct"] = 100.0 * (1.0 - (wd * h) / (w0 * h0))
         return row
 
     def contacts_row(self, source):
-        ndd, ndw = self.model.contact_count()
+        from balldem.measure import contact_count
+
+        ndd, ndw = contact_count(self.model)
         self.out.contacts.write({"cycle": self.model.cycles, "time": self.model.time, "source": source,
                                  "disc_contacts": ndd, "wall_contacts": ndw, "total_contacts": ndd + ndw})
         return ndd, ndw
@@ -333,10 +281,9 @@ class Interpreter:
         else:
             self.state = RunState()
             self.say("(a plain checkpoint: the deck settings start from their defaults)")
-        if self.model is not None:
-            self.dispatcher.disarm()
+        self.outputs.detach()
         self.model = model
-        self.dispatcher.arm(model)
+        self.outputs.attach(model)
 
     # ------------------------------------------------------------------ commands
     def do_start(self, st):
@@ -358,7 +305,7 @@ class Interpreter:
                      "is always the heading")
         self.say(f"working space {v['W']} x {v['H']}; limits {v['NBALL']} discs, {v['NWALL']} walls; "
                  f"NBOX = {v['NBOX']} sets the plotted grid only (the neighbour grid is chosen automatically)")
-        self.dispatcher.arm(self.model)
+        self.outputs.attach(self.model)
 
     def do_restart(self, st, first):
         name = st.values.get("FILE")
@@ -378,33 +325,6 @@ class Interpreter:
     def do_stop(self, st):
         self.stop()
 
-    def _type_prop(self, st, prop, valname):
-        self.model.set_type(st.values["ITYPE"], **{prop: st.values[valname]})
-
-    def do_radius(self, st):
-        self._type_prop(st, "radius", "R")
-
-    def do_shearstiffness(self, st):
-        self._type_prop(st, "shear_stiffness", "K")
-
-    def do_normalstiffness(self, st):
-        self._type_prop(st, "normal_stiffness", "K")
-
-    def do_density(self, st):
-        self._type_prop(st, "density", "RHO")
-
-    def do_friction(self, st):
-        self._type_prop(st, "friction", "U")
-
-    def do_cohesion(self, st):
-        self._type_prop(st, "cohesion", "C")
-
-    def do_damping(self, st):
-        v = st.values
-        self.model.set_damping(v["LMIN"], v["FMIN"], v["IM"], v["IK"])
-        d = self.model.damping
-        self.say(f"Rayleigh damping alpha = {d.alpha:.6g}, beta = {d.beta:.6g}")
-
     def do_cycle(self, st):
         n = st.values["N"]
         if n < 0:
@@ -415,37 +335,15 @@ class Interpreter:
         self.say(f"{n} cycles in {time.perf_counter() - t0:.3g} s; cycle {self.model.cycles}, "
                  f"time {self.model.time:.6g}; {ndd + ndw} non-zero contacts")
 
-    def do_fraction(self, st):
-        self.model.fraction = st.values["F"]
-
-    def do_xgravity(self, st):
-        self.model.set_gravity(gx=st.values["XG"])
-
-    def do_ygravity(self, st):
-        self.model.set_gravity(gy=st.values["YG"])
-
-    def _need_radius(self, st, itype):
-        entry = self.model.types.types.get(int(itype))
-        if entry is None or entry.radius is None:
-            raise DeckError(f"{st.where}: {st.name}: type {itype} has no radius; "
-                            f"define it first with RADIUS R {itype}")
-
-    def do_create(self, st):
-        v = st.values
-        self._need_radius(st, v["ITYPE"])
-        k = self.model.create_disc(v["X"], v["Y"], v["ITYPE"])
-        self.say(f"disc {k} created")
-
     def do_auto(self, st):
         v = st.values
-        itype = v["ITYPE"] if v["ITYPE"] is not None else 1
-        self._need_radius(st, itype)
-        n = v["N"]
-        if self.model.max_discs is not None:
-            n = min(n, max(self.model.max_discs - self.model.n, 0))  # stop at NBALL, with a note
-            if n < v["N"]:
-                self.say(f"NBALL = {self.model.max_discs} allows only {n} more discs")
-        made = auto_discs(self.model, v["XL"], v["XU"], v["YL"], v["YU"], n, v["NTRY"], v["SEED"], itype)
+        m = self.model
+        note = None
+        if m.max_discs is not None and v["N"] > m.max_discs - m.n:  # the model stops at NBALL; say so
+            note = f"NBALL = {m.max_discs} allows only {max(m.max_discs - m.n, 0)} more discs"
+        made = self.apply(st)
+        if note:
+            self.say(note)
         msg = f"{len(made)} of {v['N']} discs placed in {v['NTRY']} tries"
         if len(made):
             msg += f" (discs {made[0]} to {made[-1]})"
@@ -473,29 +371,8 @@ class Interpreter:
         self.say(f"{len(made)} discs created (discs {made[0]} to {made[-1]}), lower-left corner "
                  f"({x0:.6g}, {y0:.6g})")
 
-    def do_defwall(self, st):
-        v = st.values
-        self.model.define_wall(v["NAME"], v["XC"], v["YC"], v["THETAC"], v["H1"], v["H2"], v["XV"], v["YV"],
-                               v["THETAV"], v["ITYPE"])
-        self.say(f"wall {v['NAME'].upper()} defined")
-
-    def do_altwall(self, st):
-        v = st.values
-        names = list(self.model.walls["name"])
-        if v["NAME"].strip().upper() not in names:
-            raise DeckError(f"{st.where}: ALTWALL: no wall named {v['NAME']!r}; walls defined: "
-                            f"{', '.join(names) or 'none'}")
-        self.model.alter_wall(v["NAME"], v["XV"], v["YV"], v["THETAV"], v["ITYPE"])
-
-    def do_zero(self, st):
-        self.model.zero_velocities()
-
-    def do_reset(self, st):
-        self.model.reset_rotations()
-
     def do_return(self, st):
         self.model.reset_cycles()
-        self.dispatcher.arm(self.model)
         self.say("cycle counter set to zero; the next GO takes the original packing dimensions")
 
     def do_history(self, st):
@@ -504,7 +381,7 @@ class Interpreter:
             self.say("history file rewound")
         else:
             self.state.history_interval = st.values["N"]
-            self.dispatcher.arm(self.model)
+            self.outputs.attach(self.model)
 
     def _in_area(self, x, y, area):
         xl, xu, yl, yu = area
@@ -577,7 +454,7 @@ class Interpreter:
         path = self.plot()
         self.say(f"picture {path.relative_to(self.out.path)}" +
                  (f"; then every {v['NCYCLES']} cycles" if v["NCYCLES"] else ""))
-        self.dispatcher.arm(self.model)
+        self.outputs.attach(self.model)
 
     def do_window(self, st):
         v = st.values
@@ -591,8 +468,10 @@ class Interpreter:
             self.state.window = list(win)
 
     def do_check(self, st):
-        ke = self.model.kinetic_energy() if self.model.n else 0.0
-        px, py, lz = self.model.momentum() if self.model.n else (0.0, 0.0, 0.0)
+        from balldem.measure import kinetic_energy, momentum
+
+        ke = kinetic_energy(self.model) if self.model.n else 0.0
+        px, py, lz = momentum(self.model) if self.model.n else (0.0, 0.0, 0.0)
         self.say(f"kinetic energy {ke:.6g}; momentum px {px:.6g}, py {py:.6g}; angular momentum {lz:.6g}")
 
     def do_go(self, st):
@@ -604,11 +483,12 @@ class Interpreter:
         m = self.model
         self.state.corners = corners
         if m.cycles == 0 or self.state.reference is None:
-            w0, h0 = self.corner_dimensions(corners)
-            walls = self.platen_walls()
+            from balldem import measure as M
+
+            w0, h0 = M.corner_extent(m, corners)
             how = f"corner discs {' '.join(map(str, corners))}"
-            if walls is not None:  # measured as the current height will be: the platen gap
-                h0 = self.platen_gap(walls)
+            if m.walls.size >= 2:
+                h0 = M.platen_gap(m)
                 how += ", height between the plattens"
             self.state.reference = [w0, h0]
             self.say(f"original packing {w0:.6g} wide, {h0:.6g} high ({how})")
@@ -669,4 +549,4 @@ class Interpreter:
         self.state.record_interval = n
         if n:
             self.out.record  # create the file now
-        self.dispatcher.arm(self.model)
+        self.outputs.attach(self.model)

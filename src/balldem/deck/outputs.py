@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 import math
 from pathlib import Path
 
@@ -115,6 +116,7 @@ class RunFolder:
         self.contacts = CsvTable(self.path / "contacts.csv", CONTACT_COLUMNS, append)
         self.history = CsvTable(self.path / "history.csv", HISTORY_COLUMNS, append)
         self.summary = CsvTable(self.path / "summary.csv", SUMMARY_COLUMNS, append)
+        self._write_definitions("summary", SUMMARY_COLUMNS)
         self._record = None
         self._append = append
         self.plots = self.path / "plots"
@@ -127,7 +129,23 @@ class RunFolder:
     def record(self) -> CsvTable:
         if self._record is None:  # only created when asked for (RECORD)
             self._record = CsvTable(self.path / "record.csv", RECORD_COLUMNS, self._append)
+            self._write_definitions("record", RECORD_COLUMNS)
         return self._record
+
+    def _write_definitions(self, name, columns):
+        """``NAME.columns.json`` beside ``NAME.csv``: each column's definition and the
+        conventions (:mod:`balldem.measure.record`)."""
+        from balldem.measure.record import definitions
+
+        extra = {"go": "GO number", "ncycles": "NCYCLES of the GO", "hstress": "HSTRESS of the GO",
+                 "vstress": "VSTRESS of the GO"}
+        text = definitions(columns, file=f"{name}.csv")
+        data = json.loads(text)
+        for k, v in extra.items():
+            if k in data["columns"]:
+                data["columns"][k] = v
+        (self.path / f"{name}.columns.json").write_text(json.dumps(data, indent=1, ensure_ascii=False) + "\n",
+                                                        encoding="utf-8")
 
     def log(self, text=""):
         for line in str(text).splitlines() or [""]:

@@ -22,6 +22,8 @@ import time
 
 import numpy as np
 
+from balldem.measure.contacts import contact_count
+
 
 def build(n_target, threads, shuffle=False):
     from balldem import Model
@@ -49,7 +51,10 @@ def build(n_target, threads, shuffle=False):
 
 
 def memory_per_disc(m):
-    arrays = [m._D, m._type_number, m._fix, m._dtype, m._order, m._slot, m._start, m._pj, m._pfs, m._pfn, m._F]
+    """Bytes per disc of the state arrays and the force buffers."""
+    d, c = m.state.discs, m.state.contacts
+    arrays = [d.D, d.type_number, d.fix, d.type_index, d.order, d.slot, c.start, c.pj, c.pfs, c.pfn,
+              m._stepper.F]
     return sum(a.nbytes for a in arrays) / m.n
 
 
@@ -74,7 +79,7 @@ def run_one(n_target, threads, min_seconds=1.0, repeats=3, shuffle=False):
         m.cycle(cycles)
         elapsed = time.perf_counter() - t0
         best = elapsed if best is None else min(best, elapsed)
-    ndd, _ = m.contact_count()
+    ndd, _ = contact_count(m)
     return {
         "n": int(m.n), "threads": threads, "cycles": cycles, "seconds": best, "repeats": repeats,
         "cycles_per_s": cycles / best, "disc_steps_per_s": cycles * m.n / best,

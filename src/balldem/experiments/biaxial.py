@@ -30,11 +30,12 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from balldem.errors import BoundaryCollapsedError, InputError
-from balldem.experiments.consolidation import boundary_discs
-from balldem.kernels import layout as L
+from balldem import measure
 from balldem.experiments.result import RECORD_DTYPE, BiaxialResult, Snapshot
+from balldem.measure import boundary as B
 from balldem.model.model import Model
-from balldem.model.packing import form_count
+from balldem.kernels.layout import W_VY as L_VY
+from balldem.model.packing import boundary_discs, form_count
 
 QUASI_STATIC_INERTIAL_NUMBER = 1e-3
 SPIN_RESTRAINTS = ("none", "boundary", "all")
@@ -119,9 +120,7 @@ class _Recorder:
         t = self.t
         row, e_ax = t.measure()
         self.rows.append(row)
-        d = m._D
-        i, j = m._slot[t.hpairs[:, 0] - 1], m._slot[t.hpairs[:, 1] - 1]  # array slots of the discs
-        gap = np.hypot(d[L.X, j] - d[L.X, i], d[L.Y, j] - d[L.Y, i]) - d[L.RADIUS, i] - d[L.RADIUS, j]
+        gap = measure.pair_gaps(m, t.hpairs)
         self.gaps.append(gap)
         self.fns.append(np.where(gap < 0, -gap * t.k_contact, 0.0))
         while self.pending_strains and e_ax >= self.pending_strains[0]:
@@ -135,6 +134,7 @@ class BiaxialTest:
         self.log = log or (lambda msg: None)
         self.frames = []
         self.stopped = None
+        self.conventions = measure.Conventions()
 
     # -------------------------------------------------------------- set-up
     def build(self):
@@ -165,14 +165,13 @@ class BiaxialTest:
         change below the tolerance over ``consolidation_check`` cycles) and the
         stress ratio back to 1 within the tolerance."""
         p, m = self.p, self.m
-        last = m.packing_dimensions()
+        last = measure.packing_dimensions(m)
         history = []
         while m.cycles < p.max_consolidation_cycles:
             m.cycle(p.consolidation_check)
-            w, h = m.packing_dimensions()
-            s = m.stress()
-            ratio = s[1, 1] / s[0, 0]
-            history.append((m.cycles, w, h, ratio, sum(m.contact_count())))
+            row = measure.sample_row(m)
+            w, h, ratio = row["width"], row["height"], row["stress_ratio"]
+            history.append((m.cycles, w, h, ratio, row["contacts"]))
             if p.snapshot_every:
                 self.frames.append(self.snapshot(0.0))
             change = max(abs(w - last[0]) / w, abs(h - last[1]) / h)
@@ -200,29 +199,24 @@ class BiaxialTest:
         c = m.contacts
         horizontal = (np.abs(c["ny"]) < 0.1) & (c["fn"] > 0)
         self.hpairs = np.c_[c["disc1"][horizontal], c["disc2"][horizontal]].astype(np.int64)
-        self.gap0 = yt - yb
-        self.w0, _ = m.packing_dimensions()
+        self.w0, self.gap0 = measure.sample_dimensions(m)
         self.x0 = d["x"].copy()
         self.y0 = d["y"].copy()
         self.log(f"platens at y = {yb:.6g} and {yt:.6g}; {len(self.hpairs)} horizontal contacts")
 
     # -------------------------------------------------------------- measures
     def measure(self):
+        """One record row (RECORD_DTYPE) by :func:`balldem.measure.sample_row`, with the
+        inertial number of this test."""
         m, p = self.m, self.p
-        w = m.walls
-        gap = float(w["yc"][1] - w["yc"][0])
-        width, _ = m.packing_dimensions()
-        s = m.stress()
-        sigma_x = float(s[0, 0])
-        sigma_y = 0.5 * float(w["fy"][1] - w["fy"][0]) / (width + 2 * p.radius)
-        e_ax = 100.0 * (1.0 - gap / self.gap0)
-        e_lat = 100.0 * (1.0 - width / self.w0)
-        e_vol = 100.0 * (1.0 - (width * gap) / (self.w0 * self.gap0))
-        rate = abs(float(w["vy"][0] - w["vy"][1])) / gap
-        inertial = rate * 2 * p.radius * math.sqrt(p.density / max(sigma_x, 1e-300))
-        row = (m.cycles, m.time, e_ax, e_lat, e_vol, sigma_x, sigma_y,
-               sigma_y / sigma_x if sigma_x else float("nan"), sum(m.contact_count()), inertial, m.kinetic_energy())
-        return row, e_ax
+        r = measure.sample_row(m, (self.w0, self.gap0), self.conventions)
+        w = m.state.walls.data
+        bot, top = B.platen_walls(m)
+        rate = abs(float(w[L_VY, bot] - w[L_VY, top])) / r["height"]
+        inertial = float(measure.inertial_number(rate, 2 * p.radius, p.density, r["sigma_x"]))
+        row = (r["cycle"], r["time"], r["axial_strain_pct"], r["lateral_strain_pct"], r["volumetric_strain_pct"],
+               r["sigma_x"], r["sigma_y"], r["stress_ratio"], r["contacts"], inertial, r["kinetic_energy"])
+        return row, r["axial_strain_pct"]
 
     def snapshot(self, e_ax):
         m = self.m
@@ -313,20 +307,19 @@ class BiaxialTest:
         gap = h["TOP_yc"] - h["BOT_yc"]
         width, height = h["width"], h["height"]
         sigma_x = h["sum_xx"] / (width * height)
-        sigma_y = 0.5 * (h["TOP_fy"] - h["BOT_fy"]) / (width + 2 * p.radius)
+        d = 2.0 * p.radius if self.conventions.platen_width == "W+D" else 0.0
+        sigma_y = B.platen_stress_from(B.platen_force_from(h["TOP_fy"], h["BOT_fy"]), width, d)
         prev_gap = np.r_[self.gap0, gap[:-1]]
         prev_time = np.r_[first["time"], h["time"][:-1]]
         rate = np.abs(prev_gap - gap) / (h["time"] - prev_time) / gap
         r = out[1:]
         r["cycle"], r["time"] = h["cycle"], h["time"]
-        r["axial_strain_pct"] = 100.0 * (1.0 - gap / self.gap0)
-        r["lateral_strain_pct"] = 100.0 * (1.0 - width / self.w0)
-        r["volumetric_strain_pct"] = 100.0 * (1.0 - (width * gap) / (self.w0 * self.gap0))
+        r["axial_strain_pct"], r["lateral_strain_pct"], r["volumetric_strain_pct"] = measure.strains_from(
+            width, gap, self.w0, self.gap0, self.conventions.strain)
         r["sigma_x"], r["sigma_y"] = sigma_x, sigma_y
-        with np.errstate(divide="ignore", invalid="ignore"):
-            r["stress_ratio"] = sigma_y / sigma_x
+        r["stress_ratio"] = B.stress_ratio_from(sigma_y, sigma_x)
         r["contacts"] = h["disc_contacts"] + h["wall_contacts"]
-        r["inertial_number"] = rate * 2 * p.radius * np.sqrt(p.density / np.maximum(sigma_x, 1e-300))
+        r["inertial_number"] = measure.inertial_number(rate, 2 * p.radius, p.density, sigma_x)
         r["kinetic_energy"] = h["kinetic_energy"]
         return out
 

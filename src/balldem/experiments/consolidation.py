@@ -19,7 +19,8 @@ import numpy as np
 
 from balldem.errors import InputError
 from balldem.model.model import Model
-from balldem.model.packing import form_count
+from balldem import measure
+from balldem.model.packing import boundary_discs, form_count  # noqa: F401  (boundary_discs: re-exported)
 
 
 @dataclass
@@ -41,19 +42,6 @@ class ConsolidationParameters:
     check_every: int = 500
     max_cycles: int = 200_000
     threads: int = 1
-
-
-def boundary_discs(model, numbers):
-    """Row-end discs (horizontally constrained) and the bottom and top rows
-    (vertically constrained) of a FORM packing."""
-    d = model.discs[np.asarray(numbers) - 1]
-    r = d["radius"].max()
-    rows = np.round((d["y"] - d["y"].min()) / (math.sqrt(3.0) * r)).astype(int)
-    nrows = rows.max() + 1
-    left = [numbers[rows == k][np.argmin(d["x"][rows == k])] for k in range(nrows)]
-    right = [numbers[rows == k][np.argmax(d["x"][rows == k])] for k in range(nrows)]
-    return (np.array(left + right), np.concatenate([numbers[rows == 0], numbers[rows == nrows - 1]]),
-            (left[0], right[0], right[-1], left[-1]))
 
 
 def build(p: ConsolidationParameters) -> tuple[Model, np.ndarray]:
@@ -78,22 +66,23 @@ HISTORY_COLUMNS = ("cycle", "time", "width", "height", "strain_x_pct", "strain_y
 
 
 def state_row(m, w0, h0):
-    w, h = m.packing_dimensions()
-    s = m.stress()
-    ex, ey = 100 * (1 - w / w0), 100 * (1 - h / h0)
-    return (m.cycles, m.time, w, h, ex, ey, 100 * (1 - (w * h) / (w0 * h0)), s[0, 0], s[1, 1],
-            s[1, 1] / s[0, 0] if s[0, 0] else float("nan"), sum(m.contact_count()), m.kinetic_energy())
+    """A row of HISTORY_COLUMNS from :func:`balldem.measure.sample_row` (strain_y is
+    its axial strain, strain_x its lateral strain)."""
+    r = measure.sample_row(m, (w0, h0))
+    return (r["cycle"], r["time"], r["width"], r["height"], r["lateral_strain_pct"], r["axial_strain_pct"],
+            r["volumetric_strain_pct"], r["sigma_x"], r["sigma_y"], r["stress_ratio"], r["contacts"],
+            r["kinetic_energy"])
 
 
 def consolidate(m, p: ConsolidationParameters, on_check=None):
     """Cycle until, over ``check_every`` cycles, W and H change by less than
     ``tolerance`` (relative) and |σ_y/σ_x − 1| < ``tolerance``; returns True if
     converged within ``max_cycles``."""
-    last = m.packing_dimensions()
+    last = measure.packing_dimensions(m)
     while m.cycles < p.max_cycles:
         m.cycle(p.check_every)
-        now = m.packing_dimensions()
-        s = m.stress()
+        now = measure.packing_dimensions(m)
+        s = measure.stress_tensor(m)
         if on_check:
             on_check(m)
         change = max(abs(now[0] - last[0]) / now[0], abs(now[1] - last[1]) / now[1])
@@ -116,7 +105,7 @@ def run_demo(out_dir, p: ConsolidationParameters | None = None, log=print):
     m, numbers = build(p)
     log(f"FORM {p.ncols} x {p.nrows}: {m.n} discs; cell stress {p.cell_stress}; time step {m.timestep:.4g}")
     save_assembly_picture(m, out / "assembly_initial.png", title="FORM packing, cycle 0")
-    w0, h0 = m.packing_dimensions()
+    w0, h0 = measure.packing_dimensions(m)
     rows = [state_row(m, w0, h0)]
     converged = consolidate(m, p, on_check=lambda mm: rows.append(state_row(mm, w0, h0)))
     elapsed = time.perf_counter() - t0

@@ -97,7 +97,17 @@ def boundary_dimensions(D, sides, side_start, side_axis, shares, WL, platens, pl
 
 
 @njit(cache=True)
-def boundary_forces(D, sides, side_start, side_axis, side_sign, shares, stress, force_out, bforce, update_shares,
+def boundary_shares(D, sides, side_start, side_axis, shares):
+    """The shares of every side (:func:`side_shares`), from the current positions."""
+    for s in range(4):
+        a = side_start[s]
+        b = side_start[s + 1]
+        if b > a:
+            side_shares(D, sides[a:b], 1 - side_axis[s], shares[a:b])
+
+
+@njit(cache=True)
+def boundary_forces(D, sides, side_start, side_axis, side_sign, shares, stress, force_out, bforce,
                     WL, platens, platen_inset):
     """Stress-controlled boundary (thesis 7.3.2, 7.3.3, fig 7.3).
 
@@ -120,12 +130,6 @@ def boundary_forces(D, sides, side_start, side_axis, side_sign, shares, stress, 
     constrained discs (thesis 7.3.2, fig 7.2), H is the gap between them less
     ``platen_inset``.  Returns (W, H).
     """
-    if update_shares:
-        for s in range(4):
-            a = side_start[s]
-            b = side_start[s + 1]
-            if b > a:
-                side_shares(D, sides[a:b], 1 - side_axis[s], shares[a:b])
     width, height = boundary_dimensions(D, sides, side_start, side_axis, shares, WL, platens, platen_inset)
     for s in range(4):
         a = side_start[s]

@@ -1,9 +1,13 @@
 """The calculation cycle (thesis 6.3.2; Cundall & Strack 1979), compiled.
 
-One cycle, at time t with positions x(t) and velocities v(t − Δt/2):
+One cycle, at time t with positions x(t) and velocities v(t − Δt/2), is this fixed
+sequence (the neighbour update happens between calls, in Python, when step 5 asks
+for it; the Python writers run between calls too, see :mod:`balldem.model.cycle`):
 
-1. stress-controlled boundary forces from the current packing dimensions
-   (thesis 7.3.2, 7.3.3; see :func:`boundary_forces`);
+1. boundary controllers: the stress-controlled boundary forces from the current
+   packing dimensions (thesis 7.3.2, 7.3.3; see :func:`boundary_forces`).  They
+   depend on positions only, so they could as well follow step 2; they come first
+   because the order of summation into the force buffers is part of bit-identity;
 2. contact forces of all listed disc pairs (parallel over chunks of discs, each
    thread scattering into its own force buffer) and of disc–wall contacts;
 3. motion: central differences with Rayleigh mass-proportional (global) damping α
@@ -13,7 +17,8 @@ One cycle, at time t with positions x(t) and velocities v(t − Δt/2):
    optionally the local non-viscous damping of PFC/YADE, F ← F − α_l |F| sign(v)
    per component (Cundall 1987);
 4. walls move with their prescribed velocities;
-5. the neighbour list is declared stale when a disc has moved more than half the
+5. the compiled history writer, when one is attached, records the cycle;
+6. the neighbour list is declared stale when a disc has moved more than half the
    skin since the last build, or a disc plus a wall more than the skin; a disc
    that moved more than the whole skin (so that contacts may have been missed)
    stops the run as unstable.
@@ -148,19 +153,39 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
 
 
 @njit(cache=True, parallel=True, boundscheck=False, error_model="numpy")
-def run_cycles(ncycles, n, D, dtype, fix, start, pj, pfs, pfn, pair_chunks,
-               KN, KS, MU, COH, WL, wtype, wc_disc, wc_wall, wc_fs, wc_fn,
-               sides, side_start, side_axis, side_sign, shares, stress, bforce, use_boundary, platens, platen_inset,
-               F, dt, alpha, beta, local_damping, gx, gy, skin, overlap_limit,
-               energy, track_energy, out_info, hist, has_box):
+def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary, motion, work, hist):
     """Run up to ``ncycles`` cycles.  Returns (cycles done, status).
 
-    ``hist``: with rows, row k receives the history of cycle k of this call
-    (:mod:`balldem.kernels.history2d`); ``has_box``: the boundary defines W and H.
+    The arguments are bundles (NamedTuples) owned by the model's components:
+    ``discs`` (:class:`balldem.model.discs.DiscKernel`), ``pairs`` and
+    ``wall_contacts`` (:mod:`balldem.model.contacts`), ``walls`` (wall data and type
+    indices), ``materials`` (the pair tables kn, ks, μ, cohesion), ``boundary`` (the
+    stress-boundary controller, :class:`balldem.model.boundary.StressBoundaryKernel`),
+    ``motion`` (Δt, damping, gravity, skin, overlap limit, energy tracking) and
+    ``work`` (per-thread force buffers, energy accumulators, ``info``).
 
-    ``out_info``: [0] index of the offending disc/pair for an instability status,
+    ``hist``: with rows, row k receives the history of cycle k of this call
+    (:mod:`balldem.kernels.history2d`).
+
+    ``work.info``: [0] index of the offending disc/pair for an instability status,
     [1], [2] the packing width and height of the last boundary update.
     """
+    n = discs.n
+    D = discs.D
+    dtype = discs.type_index
+    fix = discs.fix
+    WL = walls.data
+    F = work.F
+    energy = work.energy
+    out_info = work.info
+    dt = motion.dt
+    alpha = motion.alpha
+    track_energy = motion.track_energy
+    KN, KS, MU, COH = materials.kn, materials.ks, materials.mu, materials.cohesion
+    sides = boundary.sides
+    shares = boundary.shares
+    bforce = boundary.force
+    use_boundary = boundary.active
     nt = F.shape[0]
     half = 0.5 * alpha * dt
     c1 = (1.0 - half) / (1.0 + half)
@@ -176,9 +201,11 @@ def run_cycles(ncycles, n, D, dtype, fix, start, pj, pfs, pfn, pair_chunks,
             WL[W_FX, w] = 0.0
             WL[W_FY, w] = 0.0
             WL[W_MOMENT, w] = 0.0
+        # 1. boundary controllers: forces from the current packing dimensions
         if use_boundary:
-            width, height = boundary_forces(D, sides, side_start, side_axis, side_sign, shares, stress, F[0], bforce, False,
-                                           WL, platens, platen_inset)
+            width, height = boundary_forces(D, sides, boundary.side_start, boundary.side_axis, boundary.side_sign,
+                                            shares, boundary.stress, F[0], bforce, WL, boundary.platens,
+                                            boundary.platen_inset)
             out_info[1] = width
             out_info[2] = height
             if not (width > 0.0 and height > 0.0):
@@ -187,17 +214,20 @@ def run_cycles(ncycles, n, D, dtype, fix, start, pj, pfs, pfn, pair_chunks,
                 for k in range(nb):
                     vold[k, 0] = D[VX, sides[k]]
                     vold[k, 1] = D[VY, sides[k]]
+        # 2. contact forces: disc pairs in parallel chunks, then disc–wall contacts
         for t in prange(nt):
-            disc_pairs_range(pair_chunks[t], pair_chunks[t + 1], D, dtype, start, pj, pfs, pfn,
-                             KN, KS, MU, COH, dt, beta, F[t], energy[t], track_energy,
-                             overlap_limit, bad[t:t + 1])
-        if wc_disc.shape[0] > 0:
-            disc_walls(D, dtype, wtype, WL, wc_disc, wc_wall, wc_fs, wc_fn, KN, KS, MU, COH,
-                       dt, beta, F[0], energy[0], track_energy, overlap_limit, bad[0:1])
+            disc_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.fs, pairs.fn,
+                             KN, KS, MU, COH, dt, motion.beta, F[t], energy[t], track_energy,
+                             motion.overlap_limit, bad[t:t + 1])
+        if wall_contacts.disc.shape[0] > 0:
+            disc_walls(D, dtype, walls.type_index, WL, wall_contacts.disc, wall_contacts.wall, wall_contacts.fs,
+                       wall_contacts.fn, KN, KS, MU, COH, dt, motion.beta, F[0], energy[0], track_energy,
+                       motion.overlap_limit, bad[0:1])
+        # 3. motion of the discs
         for t in prange(nt):
             i0 = (t * n) // nt
             i1 = ((t + 1) * n) // nt
-            r = _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy,
+            r = _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, motion.local_damping, motion.gx, motion.gy,
                               energy[t], track_energy)
             dmax[t] = r[0]
             eg[t, 0] = r[1]
@@ -223,6 +253,7 @@ def run_cycles(ncycles, n, D, dtype, fix, start, pj, pfs, pfn, pair_chunks,
             if bad[t] != 0:
                 out_info[0] = bad[t]
                 return cyc + 1, OVERLAP_TOO_LARGE
+        # 4. walls move with their prescribed velocities
         wmax = 0.0
         for w in range(nwall):
             WL[W_XC, w] += WL[W_VX, w] * dt
@@ -231,13 +262,16 @@ def run_cycles(ncycles, n, D, dtype, fix, start, pj, pfs, pfn, pair_chunks,
             dc = np.sqrt((WL[W_XC, w] - WL[W_XC_REF, w]) ** 2 + (WL[W_YC, w] - WL[W_YC_REF, w]) ** 2)
             dc += abs(WL[W_ANGLE, w] - WL[W_ANGLE_REF, w]) * max(WL[W_H1, w], WL[W_H2, w])
             wmax = max(wmax, dc)
+        # 5. the compiled history writer
         if hist.shape[0] > 0:
-            history_row(n, D, start, pj, pfs, pfn, wc_disc, wc_wall, wc_fs, wc_fn, WL,
-                        sides, side_start, side_axis, shares, platens, platen_inset, has_box, hist[cyc])
+            history_row(n, D, pairs.start, pairs.pj, pairs.fs, pairs.fn, wall_contacts.disc, wall_contacts.wall,
+                        wall_contacts.fs, wall_contacts.fn, WL, sides, boundary.side_start, boundary.side_axis,
+                        shares, boundary.platens, boundary.platen_inset, boundary.has_box, hist[cyc])
+        # 6. neighbour test: is the list still valid for the next cycle?
         dm = np.sqrt(dm)
-        if dm > skin:
+        if dm > motion.skin:
             # moved more than the whole skin since the last check: contacts may be missed
             return cyc + 1, TOO_FAST
-        if 2.0 * dm > skin or dm + wmax > skin:
+        if 2.0 * dm > motion.skin or dm + wmax > motion.skin:
             return cyc + 1, NEEDS_REBUILD
     return ncycles, OK

@@ -1,0 +1,32 @@
+"""Every measurement of a model, defined once (issue 8; ``docs/measurements.md``).
+
+* stress: :func:`stress_tensor` (eq. 4.13, the area a named convention), :class:`Region`;
+* boundary: :func:`packing_dimensions`, :func:`corner_extent`, :func:`platen_gap`,
+  :func:`platen_force`, :func:`platen_stress` (width conventions);
+* strain: :func:`strains_from` (engineering or natural);
+* record: :func:`sample_row` and :data:`COLUMNS`, the biaxial record;
+* contacts: :func:`contact_count`, :func:`coordination_number`, :func:`sliding_fraction`;
+* fabric: :func:`fabric_tensor`;
+* motion and energy: :func:`kinetic_energy`, :func:`momentum`, :func:`strain_energy`,
+  :func:`start_energy_tracking`, :func:`energy_balance`;
+* shear bands: :mod:`balldem.measure.shear_bands`.
+"""
+
+from balldem.measure.boundary import (  # noqa: F401
+    corner_extent, packing_dimensions, platen_force, platen_gap, platen_stress, platen_width,
+)
+from balldem.measure.contacts import contact_count, coordination_number, pair_gaps, sliding_fraction  # noqa: F401
+from balldem.measure.energy import energy_balance, start_energy_tracking, strain_energy  # noqa: F401
+from balldem.measure.fabric import Fabric, fabric_tensor  # noqa: F401
+from balldem.measure.motion import kinetic_energy, momentum  # noqa: F401
+from balldem.measure.record import COLUMNS, Conventions, sample_dimensions, sample_row  # noqa: F401
+from balldem.measure.strain import strains_from  # noqa: F401
+from balldem.measure.stress import Region, bounding_area, stress_area, stress_sum, stress_tensor  # noqa: F401
+
+
+def inertial_number(strain_rate, diameter, density, pressure):
+    """I = ε̇·d·√(ρ/p) (da Cruz et al. 2005, Phys. Rev. E 72, 021309): below about
+    10⁻³ the flow is quasi-static; arrays or numbers."""
+    import numpy as np
+
+    return strain_rate * diameter * np.sqrt(density / np.maximum(pressure, 1e-300))

@@ -1,6 +1,6 @@
 """Energy balance of a run (thesis: BALL's CHECK gives kinetic energy and momentum).
 
-Since :meth:`Model.start_energy_tracking`, with E_k kinetic energy (half-step
+Since :func:`start_energy_tracking`, with E_k kinetic energy (half-step
 velocities), E_s strain energy stored in the contact springs (Σ F_n²/2k_n + F_s²/2k_s):
 
     work in  = wall work + applied-force work (incl. stress boundaries) + gravity work
@@ -15,12 +15,34 @@ by the largest term.
 from __future__ import annotations
 
 from balldem.kernels import layout as L
+from balldem.kernels.measure2d import strain_energy as _strain_energy
+from balldem.measure.motion import kinetic_energy
+
+
+def strain_energy(model):
+    """Energy stored in the contact springs, Σ F_n²/(2k_n) + F_s²/(2k_s)."""
+    model.ensure_lists()
+    s = model.state
+    KN, KS, _, _ = model.types.pair_tables()
+    p, w = s.contacts.pairs(), s.contacts.wall_contacts()
+    return float(_strain_energy(s.discs.n, s.discs.type_index, p.start, p.pj, p.fs, p.fn, w.disc, w.wall,
+                                model.wall_type_index(), w.fs, w.fn, KN, KS))
+
+
+def start_energy_tracking(model):
+    """Zero the model's energy accumulators, switch tracking on (it costs a little
+    per cycle) and record the current stored energy as the baseline."""
+    model.prepare()
+    model.energy_accumulators[:] = 0.0
+    model.track_energy = True
+    model.energy_baseline = kinetic_energy(model) + strain_energy(model)
 
 
 def energy_balance(model):
-    acc = model._energy.sum(axis=0)
-    kinetic = model.kinetic_energy()
-    strain = model.strain_energy()
+    """The terms of the balance since :func:`start_energy_tracking` (a dict)."""
+    acc = model.energy_accumulators.sum(axis=0)
+    kinetic = kinetic_energy(model)
+    strain = strain_energy(model)
     out = {
         "kinetic": kinetic,
         "strain": strain,
@@ -30,15 +52,15 @@ def energy_balance(model):
         "wall_work": float(acc[L.E_WALL_WORK]),
         "applied_work": float(acc[L.E_APPLIED_WORK]),
         "gravity_work": float(acc[L.E_GRAVITY_WORK]),
-        "initial_stored": model._energy_baseline,
+        "initial_stored": model.energy_baseline,
     }
     work_in = out["wall_work"] + out["applied_work"] + out["gravity_work"]
-    work_out = (kinetic + strain - model._energy_baseline + out["friction"] + out["contact_damping"]
+    work_out = (kinetic + strain - model.energy_baseline + out["friction"] + out["contact_damping"]
                 + out["global_damping"])
     out["work_in"] = work_in
     out["work_out"] = work_out
     out["residual"] = work_in - work_out
     scale = max(abs(v) for v in (work_in, kinetic, strain, out["friction"], out["contact_damping"],
-                                 out["global_damping"], model._energy_baseline, 1e-300))
+                                 out["global_damping"], model.energy_baseline, 1e-300))
     out["relative_residual"] = out["residual"] / scale
     return out

@@ -1,54 +1,101 @@
-"""Stress-controlled boundaries (thesis 7.3.2, 7.3.3, fig 7.3).
+"""Boundary controllers, and the first of them: stress-controlled boundary discs
+(thesis 7.3.2, 7.3.3, fig 7.3) with optional platens (fig 7.2).
 
-Horizontally constrained discs carry the horizontal stress σ_x, vertically
-constrained discs the vertical stress σ_y (BALL's HORIZONTALLY / VERTICALLY
-CONSTRAINED DISCS and the HSTRESS, VSTRESS of GO).  "Constrained" here means
-stress-controlled, as in BALL: the discs stay free and receive a force.
+A boundary controller is a component the model holds and the cycle calls at one
+fixed place, between the contact forces and the motion (see :mod:`balldem.model.cycle`).
+It has this small interface:
 
-Definitions (the formulas are in :func:`balldem.kernels.cycle2d.boundary_forces`):
-the horizontally constrained discs left of their mean x form the left side, the
-others the right side; likewise bottom and top for the vertically constrained
-discs.  The discs of a side are ordered along it once, when the lists are given.
-When the lists are given, every disc gets a share w of its side (half the
-distance between its neighbours along the side; summing to 1 over the side).
-Each cycle, the packing width W and height H are the distances between the
-share-weighted mean lines of opposite sides, and each disc receives the force
-σ·(side length)·w pointing into the packing (σ_x H w on the left and right, σ_y W w
-on top and bottom), along the normal of the line joining the side's corner discs,
-so the pressure turns with the packing like a membrane's.  The average contact
-stress over the area W·H then equals the applied stresses in equilibrium, exactly
-(for an unrotated packing).
+``prepare(discs, walls)``
+    before cycling: build or refresh its kernel arrays from the state;
+``kernel()``
+    the bundle (a NamedTuple of arrays and scalars) its compiled force term reads;
+``permute(inv)``
+    the discs moved to new slots (``inv``: old slot -> new slot);
+``state_arrays()`` / ``state_meta()`` / ``from_state(...)``
+    its part of an exact checkpoint.
+
+Stress-controlled boundary discs: horizontally constrained discs carry the
+horizontal stress σ_x, vertically constrained discs the vertical stress σ_y
+(BALL's HORIZONTALLY / VERTICALLY CONSTRAINED DISCS and the HSTRESS, VSTRESS of
+GO).  "Constrained" here means stress-controlled, as in BALL: the discs stay free
+and receive a force.  The horizontally constrained discs left of their mean x form
+the left side, the others the right side; likewise bottom and top.  The discs of a
+side are ordered along it, and every disc gets a share w of its side (half the
+distance between its neighbours along the side; summing to 1 over the side), once,
+from the positions when the lists were given (at the next cycle or measurement).
+Each cycle the packing width W and height H are the distances between the
+share-weighted mean lines of opposite sides, and each disc receives σ·(side
+length)·w along the inward normal of the line fitted through its side (the
+formulas: :func:`balldem.kernels.boundary2d.boundary_forces`), so the pressure
+turns with the packing like a membrane's.  The average contact stress over W·H
+then equals the applied stresses in equilibrium, exactly (unrotated packing).
+With platens (two walls), H is the gap between them less one mean diameter of the
+horizontally constrained discs (the centre-line height of discs touching both).
 """
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from balldem.errors import InputError
+from balldem.kernels import layout as L
+from balldem.kernels.boundary2d import boundary_dimensions, boundary_shares
+
+
+class StressBoundaryKernel(NamedTuple):
+    active: bool  # apply the forces this cycle
+    has_box: bool  # the boundary defines W and H (both lists, or horizontal discs and platens)
+    sides: np.ndarray  # (m,) int32 slots, side by side
+    side_start: np.ndarray  # (5,) int64
+    side_axis: np.ndarray  # (4,) int64: 0 for the left/right sides (x), 1 for bottom/top (y)
+    side_sign: np.ndarray  # (4,) float64 inward sign of each side
+    shares: np.ndarray  # (m,) float64
+    stress: np.ndarray  # (2,) σ_x, σ_y, compression positive
+    force: np.ndarray  # (m, 2) the force on each entry this cycle (for the energy balance)
+    platens: np.ndarray  # (2,) int64 wall indices (bottom, top), −1 without platens
+    platen_inset: float
 
 
 class StressBoundary:
+    """Stress-controlled boundary discs (see the module docstring)."""
+
+    name = "stress_boundary"
+
     def __init__(self):
-        self.horizontal = np.zeros(0, np.int64)  # 0-based disc indices
+        self.horizontal = np.zeros(0, np.int64)  # slots
         self.vertical = np.zeros(0, np.int64)
         self.stress = np.zeros(2)  # (σ_x, σ_y), compression positive
         self.active = False
         self.platens = (-1, -1)  # wall indices (bottom, top) replacing the vertical lists
-        self.version = 0
+        self._arrays = None  # (sides, side_start, side_axis, side_sign) once built
+        self._shares = np.zeros(0)
+        self._force = np.zeros((0, 2))
+        self._inset = 0.0
 
+    # ------------------------------------------------------------- set-up
     def set_lists(self, horizontal=None, vertical=None):
+        """New lists of slots; the sides and shares are rebuilt at the next prepare."""
         if horizontal is not None:
             self.horizontal = np.asarray(horizontal, np.int64)
         if vertical is not None:
             self.vertical = np.asarray(vertical, np.int64)
-        self.version += 1
+        self._arrays = None
 
     def set_stress(self, sx, sy):
         self.stress = np.array([float(sx), float(sy)])
         self.active = True
 
-    def arrays(self, x, y):
-        """Kernel arrays: (sides, side_start, side_axis, side_sign) for the current positions."""
+    def set_platens(self, bottom, top):
+        self.platens = (int(bottom), int(top))
+
+    @property
+    def has_box(self):
+        """True when the boundary defines a width and a height."""
+        return bool(self.horizontal.size and (self.vertical.size or self.platens[0] >= 0))
+
+    def _side_arrays(self, x, y):
         parts = []
         for discs, coord_split, coord_along in ((self.horizontal, x, y), (self.vertical, y, x)):
             if discs.size == 1:
@@ -62,10 +109,68 @@ class StressBoundary:
             if low.size == 0 or high.size == 0:
                 raise InputError("the constrained discs of a boundary must lie on two opposite sides")
             parts += [low[np.argsort(coord_along[low], kind="stable")], high[np.argsort(coord_along[high], kind="stable")]]
-        sizes = [p.size for p in parts]
         start = np.zeros(5, np.int64)
-        start[1:] = np.cumsum(sizes)
+        start[1:] = np.cumsum([p.size for p in parts])
         sides = np.concatenate(parts).astype(np.int32)
-        axis = np.array([0, 0, 1, 1], np.int64)
-        sign = np.array([1.0, -1.0, 1.0, -1.0])
-        return sides, start, axis, sign
+        return sides, start, np.array([0, 0, 1, 1], np.int64), np.array([1.0, -1.0, 1.0, -1.0])
+
+    # ------------------------------------------------------------- controller interface
+    def prepare(self, discs, walls):
+        D = discs.D
+        if self._arrays is None:
+            self._arrays = self._side_arrays(D[L.X], D[L.Y])
+            sides, start, axis, _ = self._arrays
+            self._shares = np.zeros(sides.size)
+            if sides.size:
+                boundary_shares(D, sides, start, axis, self._shares)
+            self._force = np.zeros((sides.size, 2))
+        h = self.horizontal
+        self._inset = 2.0 * float(D[L.RADIUS, h].mean()) if (self.platens[0] >= 0 and h.size) else 0.0
+
+    def kernel(self) -> StressBoundaryKernel:
+        sides, start, axis, sign = self._arrays
+        return StressBoundaryKernel(bool(self.active and sides.shape[0] > 0), self.has_box, sides, start, axis, sign,
+                                    self._shares, self.stress, self._force, np.array(self.platens, np.int64),
+                                    self._inset)
+
+    def permute(self, inv):
+        self.horizontal = inv[self.horizontal]
+        self.vertical = inv[self.vertical]
+        if self._arrays is not None:
+            sides, start, axis, sign = self._arrays
+            self._arrays = (inv[sides].astype(np.int32), start, axis, sign)
+
+    def dimensions(self, discs, walls):
+        """(W, H) of the boundary now (see the module docstring)."""
+        self.prepare(discs, walls)
+        k = self.kernel()
+        w, h = boundary_dimensions(discs.D, k.sides, k.side_start, k.side_axis, k.shares, walls.data,
+                                   k.platens, k.platen_inset)
+        return float(w), float(h)
+
+    # ------------------------------------------------------------- state
+    def state_arrays(self):
+        out = {"boundary_horizontal": self.horizontal.copy(), "boundary_vertical": self.vertical.copy(),
+               "boundary_stress": self.stress.copy()}
+        if self._arrays is not None:
+            for k, a in enumerate(self._arrays):
+                out[f"boundary_arrays_{k}"] = a.copy()
+            out["boundary_shares"] = self._shares.copy()
+        return out
+
+    def state_meta(self):
+        return {"active": self.active, "platens": list(self.platens)}
+
+    @classmethod
+    def from_state(cls, arrays, meta):
+        b = cls()
+        b.horizontal = np.array(arrays["boundary_horizontal"], np.int64)
+        b.vertical = np.array(arrays["boundary_vertical"], np.int64)
+        b.stress = np.array(arrays["boundary_stress"], float)
+        b.active = bool(meta["active"])
+        b.platens = tuple(int(p) for p in meta["platens"])
+        if "boundary_shares" in arrays:
+            b._arrays = tuple(np.array(arrays[f"boundary_arrays_{k}"]) for k in range(4))
+            b._shares = np.array(arrays["boundary_shares"])
+            b._force = np.zeros((b._shares.shape[0], 2))
+        return b

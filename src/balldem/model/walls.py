@@ -10,6 +10,7 @@ for output.  Both faces and both ends of a wall are in contact with discs.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -25,6 +26,11 @@ WALL_DTYPE = np.dtype([
     ("fx", "f8"), ("fy", "f8"), ("moment", "f8"),
     ("x1", "f8"), ("y1", "f8"), ("x2", "f8"), ("y2", "f8"),
 ])
+
+
+class WallKernel(NamedTuple):
+    data: np.ndarray  # (NWALL_FIELDS, walls) float64, balldem.kernels.layout W_* rows
+    type_index: np.ndarray  # (walls,) int32 material-table indices
 
 
 class WallTable:
@@ -49,7 +55,7 @@ class WallTable:
         if not key:
             raise InputError("wall name must not be empty")
         if key in self.names:
-            raise InputError(f"a wall named {key!r} already exists; use alter_wall to change it")
+            raise InputError(problem=f"a wall named {key!r} already exists", use="alter_wall")
         if self.max_walls is not None and len(self.names) >= self.max_walls:
             raise InputError(f"cannot define wall {key!r}: the limit NWALL = {self.max_walls} walls is reached")
         h1 = real("h1", h1, nonnegative=True)
@@ -96,3 +102,20 @@ class WallTable:
                       d[W_XC, k] - d[W_H1, k] * c, d[W_YC, k] - d[W_H1, k] * s,
                       d[W_XC, k] + d[W_H2, k] * c, d[W_YC, k] + d[W_H2, k] * s)
         return out
+
+    def kernel(self, type_index) -> WallKernel:
+        return WallKernel(self.data, type_index)
+
+    def state_arrays(self):
+        return {"walls": self.data.copy()}
+
+    def state_meta(self):
+        return {"max_walls": self.max_walls, "names": list(self.names), "types": list(self.type_numbers)}
+
+    @classmethod
+    def from_state(cls, arrays, meta):
+        w = cls(meta["max_walls"])
+        w.data = np.ascontiguousarray(arrays["walls"])
+        w.names = list(meta["names"])
+        w.type_numbers = [int(t) for t in meta["types"]]
+        return w

@@ -1,0 +1,56 @@
+"""Contact counts, coordination and sliding (thesis 7.3.4: "the total number of
+non-zero contacts").
+
+A *contact* here is a listed pair whose stored normal force is positive (the
+force of the last cycle; a disc pair is touching when its overlap is positive,
+and a touching pair has a positive normal force after the next force update).
+:attr:`balldem.Model.contacts` lists the pairs whose overlap is positive *now*,
+from the current positions; right after a cycle the two can differ by the pairs
+that closed or opened during the last motion step.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from balldem.kernels.measure2d import contact_stress_sum
+
+
+def contact_stress_and_counts(model):
+    """(Σ l_i f_j as 2×2, disc–disc contacts, disc–wall contacts) from the stored forces."""
+    model.ensure_lists()
+    s = model.state
+    p, w = s.contacts.pairs(), s.contacts.wall_contacts()
+    return contact_stress_sum(s.discs.n, s.discs.D, p.start, p.pj, p.fs, p.fn, w.disc, w.wall, w.fs, w.fn,
+                              s.walls.data)
+
+
+def contact_count(model):
+    """(disc–disc, disc–wall) contacts carrying force (stored normal force > 0)."""
+    _, ndd, ndw = contact_stress_and_counts(model)
+    return int(ndd), int(ndw)
+
+
+def coordination_number(model, walls=True):
+    """Mean coordination Z = (2·C_dd + C_dw)/N (with ``walls``) or 2·C_dd/N: contacts
+    per disc, each disc–disc contact counted for both discs."""
+    ndd, ndw = contact_count(model)
+    n = model.n
+    return (2 * ndd + (ndw if walls else 0)) / n if n else float("nan")
+
+
+def sliding_fraction(model):
+    """Fraction of the disc–disc contacts (overlap > 0 now) at the Coulomb limit."""
+    c = model.contacts
+    return float(np.mean(c["sliding"])) if c.size else 0.0
+
+
+def pair_gaps(model, pairs):
+    """Gap of each pair of disc numbers (``pairs``: (P, 2)): centre distance − r₁ − r₂
+    (negative: overlap; thesis 8.2's gaps at the original horizontal contacts)."""
+    from balldem.kernels import layout as L
+
+    d = model.state.discs
+    i, j = d.slots_of(pairs[:, 0]), d.slots_of(pairs[:, 1])
+    D = d.D
+    return np.hypot(D[L.X, j] - D[L.X, i], D[L.Y, j] - D[L.Y, i]) - D[L.RADIUS, i] - D[L.RADIUS, j]

@@ -1,0 +1,197 @@
+"""The contact state: the neighbour lists and the persistent contact forces.
+
+Disc–disc pairs are a compressed-row (CSR) Verlet list over slots: the pairs of
+slot i are ``pj[start[i]:start[i+1]]`` (every j > i), each with its normal and
+shear force ``pfn``, ``pfs`` (the shear force is incremental, Cundall & Strack
+1979, so it lives as long as the pair is listed).  Disc–wall candidates are
+parallel arrays ``wall_disc``, ``wall_index``, ``wall_fs``, ``wall_fn``, ordered by
+disc then wall.  The lists are rebuilt (:mod:`balldem.kernels.neighbours2d`) when a
+disc has moved more than half the skin; forces of pairs present in both lists are
+carried over.
+
+Nothing outside this class writes these arrays, except the compiled cycle, which
+receives them as :class:`PairKernel` and :class:`WallContactKernel` bundles.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from balldem.kernels import layout as L
+from balldem.kernels.contact2d import closest_point_on_wall
+from balldem.kernels.neighbours2d import balanced_chunks, build_disc_pairs, build_wall_pairs
+
+CONTACT_DTYPE = np.dtype([
+    ("disc1", "i8"), ("disc2", "i8"), ("x", "f8"), ("y", "f8"), ("nx", "f8"), ("ny", "f8"),
+    ("overlap", "f8"), ("fn", "f8"), ("fs", "f8"), ("sliding", "?"),
+])
+
+WALL_CONTACT_DTYPE = np.dtype([
+    ("disc", "i8"), ("wall", "U16"), ("x", "f8"), ("y", "f8"), ("nx", "f8"), ("ny", "f8"),
+    ("overlap", "f8"), ("fn", "f8"), ("fs", "f8"), ("sliding", "?"),
+])
+
+_ARRAYS = ("start", "pj", "pfs", "pfn", "wall_disc", "wall_index", "wall_fs", "wall_fn")
+
+
+class PairKernel(NamedTuple):
+    """The disc–disc list as the compiled cycle reads it."""
+
+    start: np.ndarray  # (n + 1,) int64
+    pj: np.ndarray  # (pairs,) int32
+    fs: np.ndarray  # (pairs,) shear force along t = (−n_y, n_x), n from the lower slot to the higher
+    fn: np.ndarray  # (pairs,) normal force, compression positive
+    chunks: np.ndarray  # (threads + 1,) slot ranges of about equal pair counts
+
+
+class WallContactKernel(NamedTuple):
+    disc: np.ndarray  # (m,) int32 slots
+    wall: np.ndarray  # (m,) int32 wall indices
+    fs: np.ndarray
+    fn: np.ndarray
+
+
+class ContactLists:
+    """Neighbour lists and contact forces of a model (see the module docstring)."""
+
+    def __init__(self):
+        self.start = np.zeros(1, np.int64)
+        self.pj = np.zeros(0, np.int32)
+        self.pfs = np.zeros(0)
+        self.pfn = np.zeros(0)
+        self.wall_disc = np.zeros(0, np.int32)
+        self.wall_index = np.zeros(0, np.int32)
+        self.wall_fs = np.zeros(0)
+        self.wall_fn = np.zeros(0)
+        self.chunks = np.zeros(2, np.int64)
+        self.stale = True
+        self.rebuilds = 0
+
+    def current_for(self, n):
+        """True when the lists are up to date for ``n`` discs."""
+        return not self.stale and self.start.shape[0] == n + 1
+
+    def pairs(self) -> PairKernel:
+        return PairKernel(self.start, self.pj, self.pfs, self.pfn, self.chunks)
+
+    def wall_contacts(self) -> WallContactKernel:
+        return WallContactKernel(self.wall_disc, self.wall_index, self.wall_fs, self.wall_fn)
+
+    def rebuild(self, n, D, walls_data, skin, threads):
+        """New lists from the positions (cell grid, Verlet skin), the forces of pairs
+        in both lists carried over; the reference positions for the next rebuild
+        test are set (inside the kernels)."""
+        self.start, self.pj, self.pfs, self.pfn = build_disc_pairs(n, D, skin, self.start, self.pj, self.pfs, self.pfn)
+        self.wall_disc, self.wall_index, self.wall_fs, self.wall_fn = build_wall_pairs(
+            n, D, walls_data, skin, self.wall_disc, self.wall_index, self.wall_fs, self.wall_fn)
+        self.chunks = balanced_chunks(self.start, threads)
+        self.stale = False
+        self.rebuilds += 1
+
+    def permute(self, inv, n):
+        """Re-index after the discs moved to new slots (``inv``: old slot -> new slot).
+
+        The shear force of a pair is a scalar along t = (−n_y, n_x) with n from the
+        lower to the higher slot; swapping the two discs flips both n and t, so the
+        force on each disc, and the scalar, are unchanged: re-indexing alone carries
+        the pairs over."""
+        old_n = self.start.shape[0] - 1
+        i = np.repeat(np.arange(old_n), np.diff(self.start))
+        a, b = inv[i], inv[self.pj.astype(np.int64)]
+        lo, hi = np.minimum(a, b), np.maximum(a, b)
+        order = np.lexsort((hi, lo))
+        start = np.zeros(n + 1, np.int64)
+        np.cumsum(np.bincount(lo, minlength=n), out=start[1:])
+        self.start = start
+        self.pj = hi[order].astype(np.int32)
+        self.pfs = self.pfs[order].copy()
+        self.pfn = self.pfn[order].copy()
+
+        d = inv[self.wall_disc.astype(np.int64)]
+        order = np.lexsort((self.wall_index, d))
+        self.wall_disc = d[order].astype(np.int32)
+        self.wall_index = self.wall_index[order].copy()
+        self.wall_fs = self.wall_fs[order].copy()
+        self.wall_fn = self.wall_fn[order].copy()
+
+    def pair_slots(self, k):
+        """(slot i, slot j) of list entry ``k``."""
+        i = int(np.searchsorted(self.start, k, side="right") - 1)
+        return i, int(self.pj[k])
+
+    # ------------------------------------------------------------- records
+    def records(self, discs, sliding):
+        """Disc–disc contacts with overlap (:data:`CONTACT_DTYPE`), disc1 < disc2, the
+        normal from disc1 to disc2; ``sliding(fn, fs, type_i, type_j)`` marks contacts
+        at the Coulomb limit."""
+        n = discs.n
+        D = discs.D
+        i = np.repeat(np.arange(n), np.diff(self.start))
+        j = self.pj.astype(np.int64)
+        dx = D[L.X, j] - D[L.X, i]
+        dy = D[L.Y, j] - D[L.Y, i]
+        d = np.hypot(dx, dy)
+        u = D[L.RADIUS, i] + D[L.RADIUS, j] - d
+        sel = u > 0
+        i, j, dx, dy, d, u = i[sel], j[sel], dx[sel], dy[sel], d[sel], u[sel]
+        out = np.zeros(i.size, CONTACT_DTYPE)
+        nx, ny = dx / d, dy / d
+        a = D[L.RADIUS, i] - 0.5 * u
+        n1, n2 = discs.order[i] + 1, discs.order[j] + 1
+        flip = n1 > n2  # report disc1 < disc2; the normal turns, the forces along n and t do not
+        out["disc1"], out["disc2"] = np.where(flip, n2, n1), np.where(flip, n1, n2)
+        out["x"], out["y"] = D[L.X, i] + a * nx, D[L.Y, i] + a * ny
+        sign = np.where(flip, -1.0, 1.0)
+        out["nx"], out["ny"], out["overlap"] = sign * nx, sign * ny, u
+        out["fn"], out["fs"] = self.pfn[sel], self.pfs[sel]
+        if i.size:
+            out["sliding"] = sliding(out["fn"], out["fs"], discs.type_index[i], discs.type_index[j])
+        return out
+
+    def wall_records(self, discs, walls, sliding, wall_type_index):
+        """Disc–wall contacts with overlap (:data:`WALL_CONTACT_DTYPE`), the normal from
+        the wall to the disc."""
+        D = discs.D
+        WL = walls.data
+        rows = []
+        slots = []
+        for k in range(self.wall_disc.size):
+            i = int(self.wall_disc[k])
+            w = int(self.wall_index[k])
+            px, py = closest_point_on_wall(WL, w, D[L.X, i], D[L.Y, i])
+            dx, dy = D[L.X, i] - px, D[L.Y, i] - py
+            d = float(np.hypot(dx, dy))
+            u = D[L.RADIUS, i] - d
+            if u <= 0 or d == 0:
+                continue
+            nx, ny = dx / d, dy / d
+            a = D[L.RADIUS, i] - 0.5 * u
+            rows.append((discs.number(i), walls.names[w], D[L.X, i] - a * nx, D[L.Y, i] - a * ny, nx, ny, u,
+                         self.wall_fn[k], self.wall_fs[k], False))
+            slots.append((i, w))
+        out = np.array(rows, WALL_CONTACT_DTYPE) if rows else np.zeros(0, WALL_CONTACT_DTYPE)
+        if out.size:
+            si = np.array([s for s, _ in slots])
+            sw = np.array([w for _, w in slots])
+            out["sliding"] = sliding(out["fn"], out["fs"], discs.type_index[si], wall_type_index[sw])
+        return out
+
+    # ------------------------------------------------------------- state
+    def state_arrays(self):
+        return {f"contacts_{name}": np.array(getattr(self, name)) for name in _ARRAYS}
+
+    def state_meta(self):
+        return {"stale": self.stale, "rebuilds": self.rebuilds}
+
+    @classmethod
+    def from_state(cls, arrays, meta, threads):
+        c = cls()
+        for name in _ARRAYS:
+            setattr(c, name, np.array(arrays[f"contacts_{name}"]))
+        c.rebuilds = int(meta["rebuilds"])
+        c.stale = bool(meta["stale"])
+        if not c.stale:
+            c.chunks = balanced_chunks(c.start, threads)
+        return c
