@@ -306,7 +306,7 @@ def test_outputs_consistent_after_runtime_error(tmp_path, head_text):
         run_deck(head_text + "RECORD 5\nGO 20 4000 4000 1 4 15 18\nALTWALL\nNONE 0 0 0 1\nCYCLE 10\n", out=out)
     rows = read_csv(out / "record.csv")
     assert [r["cycle"] for r in rows] == ["5", "10", "15", "20"]
-    assert all(len(r) == 13 and None not in r.values() for r in rows)
+    assert all(len(r) == 15 and None not in r.values() for r in rows)
     assert len(read_csv(out / "summary.csv")) == 1
     assert "ERROR: <deck>:29: ALTWALL" in (out / "log.txt").read_text()
     assert not (out / "restart.npz").exists()

@@ -363,12 +363,15 @@ COMMANDS: tuple[Command, ...] = (
         title_words=("BACK", "OVER", "A", "SERIES", "OF", "COMMANDS"),
         doc="Sets the boundary stresses (compression positive) and runs NCYCLES cycles; before every "
             "cycle the forces on the constrained discs are recomputed from the current packing "
-            "dimensions (see `balldem.model.boundary`).  If the cycle counter is zero, the original "
-            "width and height are taken from the four corner discs (extent of the discs, i.e. centre "
-            "distance + 2 radii, fig 7.3), the height as the platen gap once plattens exist.  After the GO a row is added to `summary.csv` (and, "
-            "with RECORD, a row every RECORD cycles to `record.csv`): strains of the current "
-            "dimensions (the platen gap once plattens exist) against the original ones, σx, σy, "
-            "stress ratio σy/σx and contacts.  Corner discs may be given in any order.",
+            "dimensions (see `balldem.model.boundary`); GO needs such a boundary (both lists, or the "
+            "horizontal list and plattens).  If the cycle counter is zero, the original width and "
+            "height are taken: W between the side centre lines of the stress-controlled boundary, H "
+            "likewise or, once plattens exist, their gap (`balldem.measure.sample_dimensions`).  After "
+            "the GO a row is added to `summary.csv` (and, with RECORD, a row every RECORD cycles to "
+            "`record.csv`): strains against the original dimensions, σx (contact stress), σy (the "
+            "platten force over W + D̄ once plattens exist), stress ratio σy/σx and contacts, by "
+            "`balldem.measure.sample_row`, the definitions `biaxial()` records "
+            "(`docs/measurements.md`).  The corner discs are checked and may be given in any order.",
         example="GO\n2000 4000.0 4000.0 1 4 15 18",
         python="model.set_boundary_stress(HSTRESS, VSTRESS); model.cycle(NCYCLES)"),
     Command(

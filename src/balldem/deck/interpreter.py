@@ -194,31 +194,11 @@ class Interpreter:
         self.out.record.write(self.measure())
 
     def measure(self) -> dict:
-        # the deck's definitions before issue 8 (corner extent, contact σyy), kept for one commit
-        from balldem import measure as M
+        """A record row: :func:`balldem.measure.sample_row`, the definitions ``biaxial()``
+        uses, with the strains against the reference dimensions of the first GO."""
+        from balldem import measure
 
-        m = self.model
-        row = {"cycle": m.cycles, "time": m.time}
-        ndd, ndw = M.contact_count(m)
-        row["disc_contacts"], row["wall_contacts"] = ndd, ndw
-        s = M.stress_tensor(m)
-        sx, sy = float(s[0, 0]), float(s[1, 1])
-        row["sigma_x"], row["sigma_y"] = sx, sy
-        row["stress_ratio"] = sy / sx if sx != 0.0 else math.nan
-        w = m.walls
-        if w.size >= 2:
-            row["platen_force"] = 0.5 * (abs(float(w[-2]["fy"])) + abs(float(w[-1]["fy"])))
-        if self.state.corners:
-            wd, h = M.corner_extent(m, self.state.corners)
-            if w.size >= 2:
-                h = M.platen_gap(m)
-            row["width"], row["height"] = wd, h
-            if self.state.reference:
-                w0, h0 = self.state.reference
-                row["axial_strain_pct"] = 100.0 * (h0 - h) / h0
-                row["lateral_strain_pct"] = 100.0 * (w0 - wd) / w0
-                row["volumetric_strain_pct"] = 100.0 * (1.0 - (wd * h) / (w0 * h0))
-        return row
+        return measure.sample_row(self.model, self.state.reference)
 
     def contacts_row(self, source):
         from balldem.measure import contact_count
@@ -482,14 +462,16 @@ class Interpreter:
         self.check_discs(st, corners, "corner disc")
         m = self.model
         self.state.corners = corners
+        if not m.boundary.has_box:
+            raise DeckError(f"{st.where}: GO: there is no stress-controlled boundary to load: GO needs "
+                            "HORIZONTALLY CONSTRAINED DISCS and VERTICALLY CONSTRAINED DISCS (or PLATTEN) first "
+                            "(thesis 7.3.2)")
         if m.cycles == 0 or self.state.reference is None:
-            from balldem import measure as M
+            from balldem import measure
 
-            w0, h0 = M.corner_extent(m, corners)
-            how = f"corner discs {' '.join(map(str, corners))}"
-            if m.walls.size >= 2:
-                h0 = M.platen_gap(m)
-                how += ", height between the plattens"
+            w0, h0 = measure.sample_dimensions(m)
+            how = "W between the side centre lines of the stress-controlled boundary"
+            how += ", H between the plattens" if measure.boundary.platen_walls(m) is not None else ", H likewise"
             self.state.reference = [w0, h0]
             self.say(f"original packing {w0:.6g} wide, {h0:.6g} high ({how})")
         m.set_boundary_stress(v["HSTRESS"], v["VSTRESS"])

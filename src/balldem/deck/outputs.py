@@ -33,7 +33,7 @@ HISTORY_COLUMNS = ("cycle", "time", "wall", "xc", "yc", "angle_deg", "vx", "vy",
                    "fx", "fy", "moment")
 RECORD_COLUMNS = ("cycle", "time", "axial_strain_pct", "lateral_strain_pct", "volumetric_strain_pct",
                   "width", "height", "sigma_x", "sigma_y", "stress_ratio", "platen_force",
-                  "disc_contacts", "wall_contacts")
+                  "disc_contacts", "wall_contacts", "contacts", "kinetic_energy")
 SUMMARY_COLUMNS = ("go", "ncycles", "hstress", "vstress") + RECORD_COLUMNS
 
 
