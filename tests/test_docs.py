@@ -23,19 +23,7 @@ PACKAGES = ["model", "kernels", "measure", "deck", "io", "plot", "experiments", 
 
 # (where: the object whose docstring it is, or the file; the message) of each warning
 # still to be fixed in a module under reshaping.  Nothing else may warn.
-PENDING = {
-    ("balldem.model.model.Model.set_local_damping", 'Undefined substitution referenced: "F".'),
-    ("balldem.kernels.contact2d", 'Undefined substitution referenced: "F_s".'),
-    ("balldem.kernels.cycle2d", 'Undefined substitution referenced: "F".'),
-    ("balldem.measure.shear_bands", 'Undefined substitution referenced: "Δx".'),
-    ("balldem.measure.shear_bands.horizontal_lattice", 'Undefined substitution referenced: "Δrow".'),
-    ("balldem.measure.shear_bands.horizontal_lattice", 'Undefined substitution referenced: "Δx".'),
-    ("balldem.experiments.consolidation.consolidate", 'Undefined substitution referenced: "σ_y/σ_x − 1".'),
-    ("balldem.experiments.result.BiaxialResult", 'Undefined substitution referenced: "n_y".'),
-    ("balldem.experiments.result.BiaxialResult", "Definition list ends without a blank line; unexpected unindent."),
-    ("balldem.experiments.result.BiaxialResult", "Unexpected indentation."),
-    ("balldem.experiments.result.BiaxialResult", "Block quote ends without a blank line; unexpected unindent."),
-}
+PENDING = set()
 
 WARNING = re.compile(r"^(?P<where>.+?):(?:(?P<line>\d+):)? (?P<level>WARNING|ERROR|SEVERE|CRITICAL): (?P<msg>.*?)"
                      r"(?: \[[\w.]+\])?$")

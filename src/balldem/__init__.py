@@ -2,7 +2,7 @@
 (successor of P. A. Cundall's BALL, 1978) and the analytical mechanics of regular
 packings of discs and spheres (D. J. Blackburn, PhD thesis, Aston, 1983)."""
 
-__version__ = "0.1.0"
+from balldem._version import __version__  # noqa: F401
 
 from balldem.errors import BallDemError, DeckError, InputError, InstabilityError, RestartError  # noqa: F401
 

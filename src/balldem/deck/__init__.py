@@ -11,6 +11,7 @@ import threading
 from dataclasses import dataclass
 from pathlib import Path
 
+from balldem._version import __version__
 from balldem.deck.parser import Deck, parse_file, parse_text
 from balldem.errors import BallDemError, DeckError
 
@@ -82,9 +83,7 @@ def run_deck(source, out=None, *, restart=None, threads=None, progress=None, ech
     folder = RunFolder(out, append=first.name == "RESTART", echo=echo)
     interp = Interpreter(folder, deck_dir=deck.path.parent if deck.path else None, threads=threads,
                          progress=progress, restart_override=restart)
-    import balldem
-
-    folder.log(f"balldem {balldem.__version__}: run of {deck.file}")
+    folder.log(f"balldem {__version__}: run of {deck.file}")
     old = {}
     if handle_signals and threading.current_thread() is threading.main_thread():
         def request(signum, frame):

@@ -76,7 +76,7 @@ def state_row(m, w0, h0):
 
 def consolidate(m, p: ConsolidationParameters, on_check=None):
     """Cycle until, over ``check_every`` cycles, W and H change by less than
-    ``tolerance`` (relative) and |σ_y/σ_x − 1| < ``tolerance``; returns True if
+    ``tolerance`` (relative) and ``|σ_y/σ_x − 1|`` < ``tolerance``; returns True if
     converged within ``max_cycles``."""
     last = measure.packing_dimensions(m)
     while m.cycles < p.max_cycles:

@@ -30,22 +30,36 @@ RECORD_DTYPE = np.dtype([
 class BiaxialResult:
     """One biaxial test.
 
-    record: one row per recorded cycle (``RECORD_DTYPE``, every ``record_every``
+    Attributes
+    ----------
+    record : numpy.ndarray
+        One row per recorded cycle (``RECORD_DTYPE``, every ``record_every``
         cycles), from the start of shearing; the contact histories share its rows.
-    full_record: the same columns for every cycle (thesis 7.3.3: the complete
-        record), from the compiled history of the model.
-    horizontal_pairs: (H, 2) disc numbers of the contacts that were horizontal
-        (|n_y| < 0.1) and carrying force when the platens were introduced.
-    horizontal_gap: (rows of record, H) centre distance − r₁ − r₂ of those pairs
-        (negative: overlap, i.e. in contact; positive: a gap has opened).
-    horizontal_fn: (rows of record, H) their normal forces (0 when open).
-    radius: (N,) disc radii; numbers are 1-based, index = number − 1.
-    initial_x, initial_y: (N,) positions when the platens were introduced.
-    snapshots: positions at the strains asked for (and every ``snapshot_every``
-        cycles, the consolidation included, its frames at negative cycles counted
-        back from the introduction of the platens).
-    parameters: the test's parameters as a plain dict.
-    consolidation: the consolidation history rows (dict of arrays).
+    full_record : numpy.ndarray or None
+        The same columns for every cycle (thesis 7.3.3: the complete record), from
+        the compiled history of the model.
+    horizontal_pairs : numpy.ndarray
+        (H, 2) disc numbers of the contacts that were horizontal (``|n_y| < 0.1``)
+        and carrying force when the platens were introduced.
+    horizontal_gap : numpy.ndarray
+        (rows of record, H) centre distance − r₁ − r₂ of those pairs (negative:
+        overlap, i.e. in contact; positive: a gap has opened).
+    horizontal_fn : numpy.ndarray
+        (rows of record, H) their normal forces (0 when open).
+    radius : numpy.ndarray
+        (N,) disc radii; numbers are 1-based, index = number − 1.
+    initial_x, initial_y : numpy.ndarray
+        (N,) positions when the platens were introduced.
+    snapshots : list of Snapshot
+        Positions at the strains asked for (and every ``snapshot_every`` cycles,
+        the consolidation included, its frames at negative cycles counted back from
+        the introduction of the platens).
+    parameters : dict
+        The test's parameters as a plain dict.
+    consolidation : dict
+        The consolidation history rows (dict of arrays).
+    platen_names : tuple
+        Names of the bottom and top platen walls.
     """
 
     record: np.ndarray

@@ -9,7 +9,7 @@ Per contact, with unit normal n from body i to body j and tangent t = (−n_y, n
   −β k_n v_n (Rayleigh stiffness-proportional damping, thesis 8.1.1);
 * shear force: incremental, F_s ← F_s − k_s v_s Δt, carried in the contact as a
   scalar along t, which rotates the shear force with the contact normal;
-* Coulomb limit |F_s| ≤ μ F_n + c (cohesion c); the shear dashpot −β k_s v_s is not
+* Coulomb limit ``|F_s| ≤ μ F_n + c`` (cohesion c); the shear dashpot −β k_s v_s is not
   applied while sliding (thesis 8.1.1);
 * k_n, k_s are the stiffnesses of the two bodies in series and μ, c the smaller of
   the two (thesis 6.3.2 step 8), precomputed per pair of types;

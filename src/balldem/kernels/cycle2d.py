@@ -14,7 +14,7 @@ for it; the Python writers run between calls too, see :mod:`balldem.model.cycle`
    (Cundall & Strack 1979, eqs 9–10),
    v(t+Δt/2) = [v(t−Δt/2)(1 − αΔt/2) + (F/m + g)Δt] / (1 + αΔt/2),
    x(t+Δt) = x(t) + v(t+Δt/2)Δt, the same for spin with the moment of inertia;
-   optionally the local non-viscous damping of PFC/YADE, F ← F − α_l |F| sign(v)
+   optionally the local non-viscous damping of PFC/YADE, ``F ← F − α_l |F| sign(v)``
    per component (Cundall 1987);
 4. walls move with their prescribed velocities;
 5. the compiled history writer, when one is attached, records the cycle;

@@ -31,9 +31,9 @@ lattice of horizontal contacts
     "diagonal" neighbours in the row above (at Δx = ±r) and two in the row below;
     the segment joining diagonal neighbours is inclined at 60° to the horizontal —
     the direction of the close-packed lines along which the discs slip.
-    Two contacts are *linked* when their rows differ by one and |Δx| ≤ 1.5 r̄
+    Two contacts are *linked* when their rows differ by one and ``|Δx| ≤ 1.5 r̄``
     (only the diagonal neighbours qualify; the next contact is 3 r̄ away).  With
-    ``same_row=True`` contacts of the same row with |Δx| ≤ 2.5 r̄ (the row
+    ``same_row=True`` contacts of the same row with ``|Δx| ≤ 2.5 r̄`` (the row
     neighbours, 2 r̄ apart) are linked as well, which lets a band step sideways.
 
 band
@@ -189,8 +189,8 @@ class HorizontalLattice:
 def horizontal_lattice(result, *, same_row=False):
     """Build the lattice of original horizontal contacts of ``result`` (thesis 8.2,
     the rows of FORM 7.3.1): rows from the initial midpoints, links between
-    diagonal neighbours in adjacent rows (|Δrow| = 1, |Δx| ≤ 1.5 r̄) and, with
-    ``same_row``, between row neighbours (Δrow = 0, |Δx| ≤ 2.5 r̄)."""
+    diagonal neighbours in adjacent rows (``|Δrow| = 1``, ``|Δx| ≤ 1.5 r̄``) and, with
+    ``same_row``, between row neighbours (``Δrow = 0``, ``|Δx| ≤ 2.5 r̄``)."""
     if not isinstance(same_row, (bool, np.bool_)):
         raise InputError(f"same_row must be True or False, got {same_row!r}")
     _, pairs, _, _, radius, x0, y0 = check_result(result)

@@ -314,7 +314,7 @@ class Model:
 
     def set_local_damping(self, coefficient):
         """Local non-viscous damping (Cundall 1987; PFC's and YADE's default, 0.7 typical):
-        each force and moment component is reduced by coefficient·|F| against the velocity."""
+        each force and moment component is reduced by coefficient·``|F|`` against the velocity."""
         c = real("coefficient", coefficient, nonnegative=True)
         if c >= 1.0:
             raise InputError(f"local damping coefficient must be below 1, got {c}")

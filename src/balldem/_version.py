@@ -1,0 +1,3 @@
+"""The version of balldem (one place; pyproject.toml says the same)."""
+
+__version__ = "0.1.0"
