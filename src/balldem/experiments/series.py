@@ -210,9 +210,9 @@ def run_test(test, out, *, pictures=True, extras=False):
             "pictures": {}, "host": platform.node(), "python": sys.version.split()[0],
         }
         if pictures:
-            from balldem.experiments import report
+            from balldem.experiments.pictures import test_pictures
 
-            pics, gaps = report.test_pictures(test, result, tmp, extras=extras)
+            pics, gaps = test_pictures(test, result, tmp, extras=extras)
             summary["pictures"] = pics
             summary["gaps"] += gaps
         write_json(tmp / SUMMARY, summary)
