@@ -29,34 +29,28 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from balldem.errors import BoundaryCollapsedError, InputError
 from balldem import measure
+from balldem.errors import BoundaryCollapsedError, InputError
+from balldem.experiments.consolidation import SampleParameters, build_sample, consolidate_until
 from balldem.experiments.result import RECORD_DTYPE, BiaxialResult, Snapshot
-from balldem.measure import boundary as B
-from balldem.model.model import Model
 from balldem.kernels.layout import W_VY as L_VY
-from balldem.model.packing import boundary_discs, form_count
+from balldem.measure import boundary as B
 
 QUASI_STATIC_INERTIAL_NUMBER = 1e-3
 SPIN_RESTRAINTS = ("none", "boundary", "all")
 
 
 @dataclass
-class BiaxialParameters:
+class BiaxialParameters(SampleParameters):
     """Parameters of one biaxial test (defaults: the 124-disc test of 8.3,
-    μ = 0.3, frictionless platens)."""
+    μ = 0.3, frictionless platens).  The sample's fields are those of
+    :class:`~balldem.experiments.consolidation.SampleParameters`."""
 
     ncols: int = 7
     nrows: int = 19
     radius: float = 50.0
     density: float = 0.12
-    stiffness: float = 1.5e6
-    shear_stiffness: float | None = None  # default: equal to stiffness
-    friction: float = 0.3
     platen_friction: float = 0.0
-    cell_stress: float = 4000.0
-    damping: tuple = (0.5, 0.5, 0, 1)
-    fraction: float = 0.1
     platen_velocity: float = 0.001  # per cycle, each platen
     move_cycles: int | None = None  # test C: move this many cycles ...
     rest_cycles: int = 0  # ... then rest this many, repeatedly
@@ -69,7 +63,6 @@ class BiaxialParameters:
     consolidation_tolerance: float = 1e-5
     consolidation_check: int = 500
     max_consolidation_cycles: int = 400_000
-    threads: int = 1
     label: str = ""
     extra: dict = field(default_factory=dict)
 
@@ -86,10 +79,6 @@ class BiaxialParameters:
         if self.record_every < 1:
             raise InputError(f"record_every must be at least 1, got {self.record_every}")
         return self
-
-    @property
-    def discs(self):
-        return form_count(self.ncols, self.nrows)
 
     def expected_cycles(self):
         """About how many shearing cycles the test takes: the platen travel to the end
@@ -138,20 +127,12 @@ class BiaxialTest:
 
     # -------------------------------------------------------------- set-up
     def build(self):
+        """The consolidation sample (:func:`~balldem.experiments.consolidation.build_sample`),
+        the platens' type 2 and the spin restraint."""
         p = self.p
-        ks = p.shear_stiffness or p.stiffness
-        height = math.sqrt(3.0) * p.radius * (p.nrows - 1) + 2 * p.radius
-        m = Model(2 * p.radius * (p.ncols + 4), height + 8 * p.radius, threads=p.threads, max_discs=p.discs)
-        m.set_type(1, radius=p.radius, density=p.density, normal_stiffness=p.stiffness, shear_stiffness=ks,
-                   friction=p.friction)
-        m.set_type(2, normal_stiffness=p.stiffness, shear_stiffness=ks, friction=p.platen_friction)
-        self.numbers = m.form_packing(p.ncols, p.nrows, 1, x0=4 * p.radius, y0=4 * p.radius)
-        self.sides, self.rows_tb, self.corners = boundary_discs(m, self.numbers)
-        m.constrain_horizontally(self.sides)
-        m.constrain_vertically(self.rows_tb)
-        m.set_boundary_stress(p.cell_stress, p.cell_stress)
-        m.set_damping(*p.damping)
-        m.fraction = p.fraction
+        m, self.numbers, (self.sides, self.rows_tb, self.corners) = build_sample(p)
+        m.set_type(2, normal_stiffness=p.stiffness, shear_stiffness=p.shear_stiffness or p.stiffness,
+                   friction=p.platen_friction)
         if p.spin_restraint == "all":
             m.spin_constrain("all")
         elif p.spin_restraint == "boundary":
@@ -161,28 +142,27 @@ class BiaxialTest:
         return m
 
     def consolidate(self):
-        """Thesis 8.1: until no further change of the packing dimensions (relative
-        change below the tolerance over ``consolidation_check`` cycles) and the
-        stress ratio back to 1 within the tolerance."""
+        """Thesis 8.1 (:func:`~balldem.experiments.consolidation.consolidate_until`): until
+        no further change of the packing dimensions (relative change below the
+        tolerance over ``consolidation_check`` cycles) and the stress ratio back to 1
+        within the tolerance."""
         p, m = self.p, self.m
-        last = measure.packing_dimensions(m)
         history = []
-        while m.cycles < p.max_consolidation_cycles:
-            m.cycle(p.consolidation_check)
-            row = measure.sample_row(m)
-            w, h, ratio = row["width"], row["height"], row["stress_ratio"]
-            history.append((m.cycles, w, h, ratio, row["contacts"]))
+
+        def check(mm):
+            row = measure.sample_row(mm)
+            history.append((mm.cycles, row["width"], row["height"], row["stress_ratio"], row["contacts"]))
             if p.snapshot_every:
                 self.frames.append(self.snapshot(0.0))
-            change = max(abs(w - last[0]) / w, abs(h - last[1]) / h)
-            last = (w, h)
-            if change < p.consolidation_tolerance and abs(ratio - 1.0) < p.consolidation_tolerance:
-                self.consolidation = {k: np.array(v) for k, v in
-                                      zip(("cycle", "width", "height", "stress_ratio", "contacts"), zip(*history))}
-                self.log(f"consolidated in {m.cycles} cycles: W = {w:.6g}, H = {h:.6g}, stress ratio {ratio:.7f}")
-                return
-        raise InputError(f"consolidation did not converge within {p.max_consolidation_cycles} cycles "
-                         f"(tolerance {p.consolidation_tolerance}); raise max_consolidation_cycles")
+
+        if not consolidate_until(m, p.consolidation_tolerance, p.consolidation_check, p.max_consolidation_cycles,
+                                 check):
+            raise InputError(f"consolidation did not converge within {p.max_consolidation_cycles} cycles "
+                             f"(tolerance {p.consolidation_tolerance}); raise max_consolidation_cycles")
+        self.consolidation = {k: np.array(v) for k, v in
+                              zip(("cycle", "width", "height", "stress_ratio", "contacts"), zip(*history))}
+        _, w, h, ratio, _ = history[-1]
+        self.log(f"consolidated in {m.cycles} cycles: W = {w:.6g}, H = {h:.6g}, stress ratio {ratio:.7f}")
 
     def introduce_platens(self):
         """PLATTEN (thesis 7.3.2, fig 7.2; :meth:`Model.introduce_platens`): walls along

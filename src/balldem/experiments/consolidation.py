@@ -17,47 +17,71 @@ from pathlib import Path
 
 import numpy as np
 
+from balldem import measure
 from balldem.errors import InputError
 from balldem.model.model import Model
-from balldem import measure
 from balldem.model.packing import boundary_discs, form_count  # noqa: F401  (boundary_discs: re-exported)
 
 
 @dataclass
-class ConsolidationParameters:
-    """Thesis 8.1.2 data (dimensionless units): stiffness 1.5e6, cell stress 4000,
-    damping 0.5 0.5 0 1.  Disc radius 1 and density 1 set the length and mass units;
-    the time unit follows (critical step 2√(m/k) ≈ 2.9e-3)."""
+class SampleParameters:
+    """A FORM packing (thesis 7.3.1) under a stress-controlled boundary (7.3.2): what
+    consolidation and the biaxial test (:class:`balldem.experiments.biaxial.BiaxialParameters`)
+    share.  Thesis 8.1.2 data (dimensionless units): stiffness 1.5e6, cell stress
+    4000, damping 0.5 0.5 0 1.  Disc radius 1 and density 1 set the length and mass
+    units; the time unit follows (critical step 2√(m/k) ≈ 2.9e-3).
+    ``shear_stiffness`` None: equal to ``stiffness``."""
 
     ncols: int = 15
     nrows: int = 21
     radius: float = 1.0
     density: float = 1.0
     stiffness: float = 1.5e6
+    shear_stiffness: float | None = None
     friction: float = 0.3
     cell_stress: float = 4000.0
     damping: tuple = (0.5, 0.5, 0, 1)
     fraction: float = 0.1
+    threads: int = 1
+
+    @property
+    def discs(self):
+        return form_count(self.ncols, self.nrows)
+
+
+@dataclass
+class ConsolidationParameters(SampleParameters):
+    """Isotropic consolidation: until, over ``check_every`` cycles, W and H change by
+    less than ``tolerance`` (relative) and the stress ratio is 1 within it (thesis 8.1)."""
+
     tolerance: float = 1e-6
     check_every: int = 500
     max_cycles: int = 200_000
-    threads: int = 1
 
 
-def build(p: ConsolidationParameters) -> tuple[Model, np.ndarray]:
-    n = form_count(p.ncols, p.nrows)
-    width = 2 * p.radius * p.ncols + 8 * p.radius
-    height = math.sqrt(3.0) * p.radius * (p.nrows - 1) + 10 * p.radius
-    m = Model(width, height, threads=p.threads, max_discs=n)
+def build_sample(p: SampleParameters, max_discs=None) -> tuple[Model, np.ndarray, tuple]:
+    """The FORM packing of ``p`` in a working space four radii larger on each side,
+    its row ends horizontally and its bottom and top rows vertically constrained,
+    under the isotropic cell stress, with the damping and FRACTION of ``p``.
+    Returns (model, disc numbers, (sides, top and bottom rows, corners))."""
+    height = math.sqrt(3.0) * p.radius * (p.nrows - 1) + 2 * p.radius
+    m = Model(2 * p.radius * (p.ncols + 4), height + 8 * p.radius, threads=p.threads,
+              max_discs=p.discs if max_discs is None else max_discs)
     m.set_type(1, radius=p.radius, density=p.density, normal_stiffness=p.stiffness,
-               shear_stiffness=p.stiffness, friction=p.friction)
+               shear_stiffness=p.shear_stiffness or p.stiffness, friction=p.friction)
     numbers = m.form_packing(p.ncols, p.nrows, 1, x0=4 * p.radius, y0=4 * p.radius)
-    horizontal, vertical, _ = boundary_discs(m, numbers)
-    m.constrain_horizontally(horizontal)
-    m.constrain_vertically(vertical)
+    sides, rows_tb, corners = boundary_discs(m, numbers)
+    m.constrain_horizontally(sides)
+    m.constrain_vertically(rows_tb)
     m.set_boundary_stress(p.cell_stress, p.cell_stress)
     m.set_damping(*p.damping)
     m.fraction = p.fraction
+    return m, numbers, (sides, rows_tb, corners)
+
+
+def build(p: ConsolidationParameters) -> tuple[Model, np.ndarray]:
+    """The sample of :func:`build_sample` and its disc numbers."""
+    m, numbers, _ = build_sample(p)
     return m, numbers
 
 
@@ -77,17 +101,24 @@ def state_row(m, w0, h0):
 def consolidate(m, p: ConsolidationParameters, on_check=None):
     """Cycle until, over ``check_every`` cycles, W and H change by less than
     ``tolerance`` (relative) and ``|σ_y/σ_x − 1|`` < ``tolerance``; returns True if
-    converged within ``max_cycles``."""
+    converged within ``max_cycles``.  ``on_check(m)`` is called after every check."""
+    return consolidate_until(m, p.tolerance, p.check_every, p.max_cycles, on_check)
+
+
+def consolidate_until(m, tolerance, check_every, max_cycles, on_check=None):
+    """Thesis 8.1: "consolidation was considered complete when no further changes
+    occurred in the packing dimensions and the stress ratio had returned to unity";
+    see :func:`consolidate`."""
     last = measure.packing_dimensions(m)
-    while m.cycles < p.max_cycles:
-        m.cycle(p.check_every)
+    while m.cycles < max_cycles:
+        m.cycle(check_every)
         now = measure.packing_dimensions(m)
         s = measure.stress_tensor(m)
         if on_check:
             on_check(m)
         change = max(abs(now[0] - last[0]) / now[0], abs(now[1] - last[1]) / now[1])
         last = now
-        if change < p.tolerance and abs(s[1, 1] / s[0, 0] - 1.0) < p.tolerance:
+        if change < tolerance and abs(s[1, 1] / s[0, 0] - 1.0) < tolerance:
             return True
     return False
 
