@@ -3,9 +3,9 @@
 
 import numpy as np
 
-from balldem import Model
+from balldem import Model, measure
 from balldem.errors import BoundaryCollapsedError
-from balldem.experiments.consolidation import boundary_discs
+from balldem.model.packing import boundary_discs
 
 K = 1.5e6  # BALL's per-disc stiffness (thesis 8.1.2 data); contacts have K/2 in series
 SIGMA = 4000.0  # cell stress
@@ -34,27 +34,26 @@ def platen_test(ncols, nrows, mu=0.0, spin_fixed=False, velocity=0.005, max_stra
     """Consolidate, put frictionless platens on the top and bottom rows (touching,
     no overlap), hold SIGMA on the row ends and close the platens at ``velocity``
     each.  Returns arrays (axial strain, stress ratio σ_y/σ_x, horizontal contacts),
-    σ_y being the mean platen force over the outer width 2r·ncols (the width the
-    bottom row of ncols discs carries in the lattice)."""
+    σ_y being the mean platen force over the lattice width ncols·D (the width the
+    bottom row of ncols discs carries in the lattice of §8.1.2; a named convention
+    of :func:`balldem.measure.platen_stress`, which biaxial() replaces by W + D̄)."""
     m = consolidated(ncols, nrows, mu, spin_fixed)
     _, _, corners = boundary_discs(m, np.arange(1, m.n + 1))
     m.set_type(2, normal_stiffness=K, shear_stiffness=K, friction=0.0)
     m.introduce_platens(SIGMA, corners, 2)  # PLATTEN, fig 7.2
     m.alter_wall("BOT", vy=velocity)
     m.alter_wall("TOP", vy=-velocity)
-    yb, yt = m.walls["yc"]
-    h0 = yt - yb
-    width = 2.0 * ncols
+    h0 = measure.platen_gap(m)
+    width = 2.0 * ncols  # the lattice width ncols·D, radius 1
     strain, ratio, horizontal = [], [], []
     while True:
         try:
             m.cycle(chunk)
         except BoundaryCollapsedError:
             break  # the failed sample slid apart between the platens, past its peak: the test ends, as biaxial()
-        w = m.walls
-        e = 1.0 - (w["yc"][1] - w["yc"][0]) / h0
+        e = 1.0 - measure.platen_gap(m) / h0
         strain.append(e)
-        ratio.append(0.5 * (w["fy"][1] - w["fy"][0]) / width / SIGMA)
+        ratio.append(measure.platen_stress(m, width) / SIGMA)
         c = m.contacts
         horizontal.append(int(np.sum(np.abs(c["ny"]) < 0.1)))
         if e > max_strain:

@@ -21,6 +21,9 @@ Vertical stress on the platens (thesis 8.1: "the stress on the plattens")
     width of the sample (fig 7.3's "distance between end discs + 2·radius").
     ``"W"`` b = W, the width between the side centre lines, over which the
     lateral load is applied.
+    a number: that width, e.g. the lattice width ncols·D of a FORM packing (the
+    width its ncols-disc bottom row carries in the lattice of §8.1.2), which the
+    validation tests use.
 """
 
 from __future__ import annotations
@@ -101,8 +104,18 @@ def mean_side_diameter(model):
 def platen_width(model, convention="W+D", width=None):
     """The width b that the platen force is divided by (see the module docstring);
     ``width``: W when the caller has it already."""
+    if not isinstance(convention, str):
+        try:
+            b = float(convention)
+        except (TypeError, ValueError):
+            b = math.nan
+        if not (math.isfinite(b) and b > 0):
+            raise InputError(f"platen width must be one of {', '.join(PLATEN_WIDTHS)} or a positive width, "
+                             f"got {convention!r}")
+        return b
     if convention not in PLATEN_WIDTHS:
-        raise InputError(f"platen width convention must be one of {', '.join(PLATEN_WIDTHS)}, got {convention!r}")
+        raise InputError(f"platen width convention must be one of {', '.join(PLATEN_WIDTHS)} or a positive width, "
+                         f"got {convention!r}")
     w = packing_dimensions(model)[0] if width is None else width
     return w + mean_side_diameter(model) if convention == "W+D" else w
 
