@@ -101,6 +101,9 @@ def test_runs_on_a_dask_local_cluster(run):
         d = out / "tests" / t.id
         header = (d / "record.csv").read_text().splitlines()[0].split(",")
         assert header[:3] == ["cycle", "time", "axial_strain_pct"]
+        defs = json.loads((d / "record.columns.json").read_text())
+        assert list(defs["columns"]) == header and all(defs["columns"].values())
+        assert defs["conventions"] == {"platen_width": "W+D", "strain": "engineering"}
         s = json.loads((d / "summary.json").read_text())
         assert s["status"] == "ok" and s["key"] == t.key()
         assert not any(p.name.startswith(".tmp-") for p in (out / "tests").iterdir())

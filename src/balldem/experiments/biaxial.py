@@ -271,6 +271,7 @@ class BiaxialTest:
         params["discs"] = self.p.discs
         params["timestep"] = self.m.timestep
         params["stopped_early"] = self.stopped
+        params["conventions"] = self.conventions.as_dict()
         full = self.full_record(record[0], self.m.stop_history())
         return BiaxialResult(record=record, horizontal_pairs=self.hpairs, horizontal_gap=np.array(rec.gaps),
                              horizontal_fn=np.array(rec.fns), radius=self.m.discs["radius"].copy(),

@@ -89,6 +89,21 @@ HISTORY_COLUMNS = ("cycle", "time", "width", "height", "strain_x_pct", "strain_y
                    "sigma_x", "sigma_y", "stress_ratio", "contacts", "kinetic_energy")
 
 
+#: the history's columns as the record's (balldem.measure.record.COLUMNS)
+HISTORY_AS_RECORD = {"strain_x_pct": "lateral_strain_pct", "strain_y_pct": "axial_strain_pct",
+                     "strain_vol_pct": "volumetric_strain_pct"}
+
+
+def history_definitions():
+    """The sidecar of history.csv: each column's definition and the conventions."""
+    from balldem.measure.record import COLUMNS, definitions
+
+    data = json.loads(definitions(HISTORY_COLUMNS, file="history.csv"))
+    for name, same in HISTORY_AS_RECORD.items():
+        data["columns"][name] = COLUMNS[same] + f" (the record's {same})"
+    return json.dumps(data, indent=1, ensure_ascii=False)
+
+
 def state_row(m, w0, h0):
     """A row of HISTORY_COLUMNS from :func:`balldem.measure.sample_row` (strain_y is
     its axial strain, strain_x its lateral strain)."""
@@ -144,6 +159,7 @@ def run_demo(out_dir, p: ConsolidationParameters | None = None, log=print):
         wr = csv.writer(fh)
         wr.writerow(HISTORY_COLUMNS)
         wr.writerows(rows)
+    (out / "history.columns.json").write_text(history_definitions() + "\n", encoding="utf-8")
     save_assembly_picture(m, out / "assembly_consolidated.png", contact_forces=True,
                           title=f"consolidated under {p.cell_stress:g}, cycle {m.cycles}")
     consolidation_figure(np.array(rows), HISTORY_COLUMNS).savefig(out / "history.png")
@@ -155,7 +171,7 @@ def run_demo(out_dir, p: ConsolidationParameters | None = None, log=print):
     log(f"{'converged' if converged else 'NOT converged'} after {m.cycles} cycles ({elapsed:.1f} s): "
         f"stress ratio {last['stress_ratio']:.6f}, strains x {last['strain_x_pct']:.4f} %, "
         f"y {last['strain_y_pct']:.4f} %, {last['contacts']} contacts")
-    log(f"wrote {out}/: history.csv, history.png, assembly_initial.png, assembly_consolidated.png, "
+    log(f"wrote {out}/: history.csv (columns: history.columns.json), history.png, assembly_initial.png, assembly_consolidated.png, "
         f"summary.json, consolidated.restart.npz")
     if not converged:
         raise InputError(f"consolidation did not converge within max_cycles = {p.max_cycles}")

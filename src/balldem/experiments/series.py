@@ -8,6 +8,7 @@
   balldem installed.  ``local=True`` runs the tests one after another in this process
   (no Dask; the built-in example uses it).
 * Each test writes ``out/tests/<id>/``: ``record.csv`` (one row per recorded cycle,
+  its columns defined in ``record.columns.json``,
   with a header), ``result.npz`` (the whole :class:`BiaxialResult`, snapshots
   included; :func:`load_result` reads it back), ``summary.json`` (parameters, timing,
   peak, shear-band numbers, pictures) and its pictures.  The folder is written under a
@@ -94,6 +95,16 @@ def write_record_csv(path, record):
     fmt = ["%d" if record.dtype[n].kind in "iu" else "%.10g" for n in names]
     np.savetxt(path, np.column_stack([record[n] for n in names]), fmt=fmt, delimiter=",",
                header=",".join(names), comments="")
+
+
+def record_definitions(result):
+    """The sidecar of record.csv and record_full.csv.gz: each column's definition
+    (:data:`balldem.measure.record.COLUMNS`) and the conventions of the test."""
+    from balldem.measure.record import Conventions, definitions
+
+    cv = Conventions(**result.parameters.get("conventions", {}))
+    return definitions(result.record.dtype.names, cv, files=["record.csv", "record_full.csv.gz"],
+                       note="record.csv: every record_every cycles (%.10g); record_full.csv.gz: every cycle")
 
 
 def save_result(path, result):
@@ -190,6 +201,7 @@ def run_test(test, out, *, pictures=True, extras=False):
         rec = result.record
         save_result(tmp / "result.npz", result)
         write_record_csv(tmp / "record.csv", rec)
+        (tmp / "record.columns.json").write_text(record_definitions(result) + "\n", encoding="utf-8")
         if result.full_record is not None:  # thesis 7.3.3: the complete record, every cycle
             with gzip.open(tmp / "record_full.csv.gz", "wt", compresslevel=6) as fh:
                 write_record_csv(fh, result.full_record)
