@@ -52,10 +52,7 @@ def build(n_target, threads, shuffle=False):
 
 def memory_per_disc(m):
     """Bytes per disc of the state arrays and the force buffers."""
-    d, c = m.state.discs, m.state.contacts
-    arrays = [d.D, d.type_number, d.fix, d.type_index, d.order, d.slot, c.start, c.pj, c.pfs, c.pfn,
-              m._stepper.F]
-    return sum(a.nbytes for a in arrays) / m.n
+    return m.nbytes / m.n
 
 
 def run_one(n_target, threads, min_seconds=1.0, repeats=3, shuffle=False):

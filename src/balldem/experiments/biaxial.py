@@ -33,7 +33,6 @@ from balldem import measure
 from balldem.errors import BoundaryCollapsedError, InputError
 from balldem.experiments.consolidation import SampleParameters, build_sample, consolidate_until
 from balldem.experiments.result import RECORD_DTYPE, BiaxialResult, Snapshot
-from balldem.kernels.layout import W_VY as L_VY
 from balldem.measure import boundary as B
 
 QUASI_STATIC_INERTIAL_NUMBER = 1e-3
@@ -190,9 +189,9 @@ class BiaxialTest:
         inertial number of this test."""
         m, p = self.m, self.p
         r = measure.sample_row(m, (self.w0, self.gap0), self.conventions)
-        w = m.state.walls.data
+        vy = m.walls["vy"]
         bot, top = B.platen_walls(m)
-        rate = abs(float(w[L_VY, bot] - w[L_VY, top])) / r["height"]
+        rate = abs(float(vy[bot] - vy[top])) / r["height"]
         inertial = float(measure.inertial_number(rate, 2 * p.radius, p.density, r["sigma_x"]))
         row = (r["cycle"], r["time"], r["axial_strain_pct"], r["lateral_strain_pct"], r["volumetric_strain_pct"],
                r["sigma_x"], r["sigma_y"], r["stress_ratio"], r["contacts"], inertial, r["kinetic_energy"])

@@ -403,6 +403,16 @@ class Model:
         return self.skin
 
     @property
+    def nbytes(self):
+        """Bytes held by the disc and pair arrays and the force buffers (the memory
+        that grows with the packing)."""
+        d, c = self.state.discs, self.state.contacts
+        arrays = [d.D, d.type_number, d.type_index, d.fix, d.order, d.slot, c.start, c.pj, c.pfs, c.pfn]
+        if self._stepper.F is not None:
+            arrays.append(self._stepper.F)
+        return int(sum(a.nbytes for a in arrays))
+
+    @property
     def energy_accumulators(self):
         """(threads, NENERGY) work and dissipation sums of the compiled loop
         (:mod:`balldem.measure.energy`), accumulated while ``track_energy``."""
