@@ -11,7 +11,11 @@ from balldem.kernels.history2d import FIXED_COLUMNS, WALL_COLUMNS
 
 
 class CompiledHistory:
-    """Rows of the compiled history, chunk by chunk as the kernel returns them."""
+    """Rows of the compiled history, chunk by chunk as the kernel returns them; a
+    compiled writer (:class:`balldem.model.triggers.Writers`), attached with
+    ``Periodic(1)`` by :meth:`balldem.Model.start_history`."""
+
+    compiled = True
 
     def __init__(self):
         self.chunks = []  # (first cycle, times, rows)

@@ -95,7 +95,8 @@ class Model:
         self._energy = np.zeros((self.threads, L.NENERGY))
         self.energy_baseline = 0.0
         self._info = np.zeros(3)
-        self._history = None  # CompiledHistory while recording
+        self._history = None  # CompiledHistory while recording (a compiled writer)
+        self._history_handle = None
         self._stopped_history = None
         self._materials_version = None
         self._timestep = None
@@ -445,7 +446,7 @@ class Model:
         done = 0
         while done < n:
             chunk = min(n - done, self.writers.cycles_to_next(self.cycles), reporter.chunk)
-            done += self._stepper.run(chunk, dt, self._history)
+            done += self._stepper.run(chunk, dt, self.writers.compiled)
             reporter.update(done)
             self.writers.run_due(self)
         reporter.finish()
@@ -497,11 +498,15 @@ class Model:
         """Record a row at the end of every cycle from now on, in the compiled loop
         (thesis 7.3.3: the complete record, cycle by cycle): see :meth:`history`.
         Costs one pass over the contacts per cycle; clears an earlier history."""
+        self.stop_history()
         self._history = CompiledHistory()
+        self._history_handle = self.writers.attach(self._history, Periodic(1))
 
     def stop_history(self):
         """Stop recording; :meth:`history` still returns what was recorded."""
         h = self.history()
+        if self._history is not None:
+            self.writers.detach(self._history_handle)
         self._history = None
         self._stopped_history = h
         return h

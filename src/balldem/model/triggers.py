@@ -84,27 +84,41 @@ class _Attached:
 
 
 class Writers:
-    """The writers of a model, each with its trigger, in the order attached."""
+    """The writers of a model, each with its trigger, in the order attached.
+
+    A writer with ``compiled = True`` (the compiled history) runs inside the
+    compiled loop at the end of every cycle: its trigger must be ``Periodic(1)``,
+    and it does not split the cycling."""
 
     def __init__(self):
         self._items: dict[int, _Attached] = {}
+        self._compiled: dict[int, _Attached] = {}
         self._next_handle = 1
 
     def __len__(self):
-        return len(self._items)
+        return len(self._items) + len(self._compiled)
 
     def attach(self, writer, trigger: Trigger):
-        if not callable(writer):
+        compiled = getattr(writer, "compiled", False)
+        if not compiled and not callable(writer):
             raise InputError(f"a writer must be callable as writer(model), got {type(writer).__name__}")
         if not isinstance(trigger, Trigger):
             raise InputError(f"trigger must be a balldem Trigger (e.g. Periodic(1000)), got {trigger!r}")
+        if compiled and not (isinstance(trigger, Periodic) and trigger.period == 1):
+            raise InputError(f"a compiled writer runs every cycle: its trigger must be Periodic(1), got {trigger!r}")
         handle = self._next_handle
         self._next_handle += 1
-        self._items[handle] = _Attached(writer, trigger)
+        (self._compiled if compiled else self._items)[handle] = _Attached(writer, trigger)
         return handle
 
     def detach(self, handle):
         self._items.pop(handle, None)
+        self._compiled.pop(handle, None)
+
+    @property
+    def compiled(self):
+        """The compiled writer attached last, or None."""
+        return next(reversed(self._compiled.values())).writer if self._compiled else None
 
     def shift(self, delta):
         for a in self._items.values():
