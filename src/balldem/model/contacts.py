@@ -116,6 +116,16 @@ class ContactLists:
         self.wall_fs = self.wall_fs[order].copy()
         self.wall_fn = self.wall_fn[order].copy()
 
+    def remove_wall(self, k):
+        """Drop the disc–wall candidates of wall ``k`` and renumber the walls after it
+        (their shear forces are kept)."""
+        keep = self.wall_index != k
+        self.wall_disc = self.wall_disc[keep].copy()
+        self.wall_fs = self.wall_fs[keep].copy()
+        self.wall_fn = self.wall_fn[keep].copy()
+        w = self.wall_index[keep]
+        self.wall_index = np.where(w > k, w - 1, w).astype(np.int32)
+
     def pair_slots(self, k):
         """(slot i, slot j) of list entry ``k``."""
         i = int(np.searchsorted(self.start, k, side="right") - 1)

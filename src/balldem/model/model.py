@@ -265,9 +265,39 @@ class Model:
         self._timestep = None
         return k
 
-    def alter_wall(self, name, vx=None, vy=None, spin_deg=None, type=None):
-        """BALL's ALTWALL: change the velocities and/or the type of a named wall."""
-        self.state.walls.alter(name, vx, vy, spin_deg, type)
+    def alter_wall(self, name, vx=None, vy=None, spin_deg=None, type=None, *, xc=None, yc=None, angle=None,
+                   h1=None, h2=None, spin=None):
+        """BALL's ALTWALL (velocities and type) and more: change any subset of a named
+        wall's velocities ``vx``, ``vy``, ``spin`` (degrees per unit time; ``spin_deg``
+        is the same), ``type``, centre ``xc``, ``yc``, ``angle`` (degrees) and extents
+        ``h1``, ``h2`` (see :meth:`define_wall`).  All values are checked before any
+        changes.  A wall moved by hand is moved at once, as far as it is told: put it
+        where it does not overlap discs deeply, or the next cycle will see large forces."""
+        if spin is not None and spin_deg is not None and spin != spin_deg:
+            raise InputError(f"spin and spin_deg name the same thing; got {spin!r} and {spin_deg!r}")
+        _, moved = self.state.walls.alter(name, vx, vy, spin if spin is not None else spin_deg, type,
+                                          xc=xc, yc=yc, angle_deg=angle, h1=h1, h2=h2)
+        if moved:
+            self.state.contacts.stale = True
+        self._timestep = None
+
+    def delete_wall(self, name):
+        """Remove a wall (its contacts go with it).  A wall that is a platen of the stress
+        boundary cannot be deleted while it is one (``set_platens(None, None)`` first)."""
+        walls = self.state.walls
+        k = walls.index(name)
+        if self._history is not None:
+            raise InputError("cannot delete a wall while the compiled history records the walls' columns; "
+                             "call stop_history() first")
+        if k in self.boundary.platens:
+            raise InputError(f"wall {walls.names[k]!r} is a platen of the stress-controlled boundary; "
+                             "release the platens first with set_platens(None, None)")
+        walls.remove(name)
+        self.state.contacts.remove_wall(k)
+        b, t = self.boundary.platens
+        if b >= 0:
+            self.boundary.set_platens(b - (b > k), t - (t > k))
+        self.state.contacts.stale = True
         self._timestep = None
 
     # ------------------------------------------------------------------ controls

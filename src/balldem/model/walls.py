@@ -79,16 +79,40 @@ class WallTable:
         self.type_numbers.append(integer("type", type_number, minimum=1))
         return len(self.names) - 1
 
-    def alter(self, name, vx=None, vy=None, spin_deg=None, type_number=None):
+    def alter(self, name, vx=None, vy=None, spin_deg=None, type_number=None, xc=None, yc=None, angle_deg=None,
+              h1=None, h2=None):
+        """Change any subset of a wall's velocities, type, position, angle (degrees) and
+        extents; everything is checked before anything changes.  Returns the wall
+        index and whether the geometry changed (the neighbour lists must be rebuilt)."""
         k = self.index(name)
-        if vx is not None:
-            self.data[W_VX, k] = real("vx", vx)
-        if vy is not None:
-            self.data[W_VY, k] = real("vy", vy)
+        new = {}
+        for field, value, conv in ((W_VX, vx, None), (W_VY, vy, None), (W_XC, xc, None), (W_YC, yc, None)):
+            if value is not None:
+                new[field] = real({W_VX: "vx", W_VY: "vy", W_XC: "xc", W_YC: "yc"}[field], value)
         if spin_deg is not None:
-            self.data[W_SPIN, k] = math.radians(real("spin_deg", spin_deg))
-        if type_number is not None:
-            self.type_numbers[k] = integer("type", type_number, minimum=1)
+            new[W_SPIN] = math.radians(real("spin", spin_deg))
+        if angle_deg is not None:
+            new[W_ANGLE] = math.radians(real("angle", angle_deg))
+        for field, value, label in ((W_H1, h1, "h1"), (W_H2, h2, "h2")):
+            if value is not None:
+                new[field] = real(label, value, nonnegative=True)
+        length = new.get(W_H1, self.data[W_H1, k]) + new.get(W_H2, self.data[W_H2, k])
+        if length <= 0.0:
+            raise InputError(f"wall {self.names[k]!r} would have zero length (h1 + h2 = {length}); "
+                             "h1 + h2 must be positive")
+        t = None if type_number is None else integer("type", type_number, minimum=1)
+        for field, value in new.items():
+            self.data[field, k] = value
+        if t is not None:
+            self.type_numbers[k] = t
+        return k, bool(set(new) & {W_XC, W_YC, W_ANGLE, W_H1, W_H2})
+
+    def remove(self, name):
+        """Delete a wall; returns its former index (the walls after it move down one)."""
+        k = self.index(name)
+        self.data = np.ascontiguousarray(np.delete(self.data, k, axis=1))
+        del self.names[k]
+        del self.type_numbers[k]
         return k
 
     def records(self):
