@@ -163,3 +163,79 @@ def test_energy_and_momentum_of_a_free_disc():
     px, py, lz = measure.momentum(m)
     assert (px, py) == pytest.approx((3 * mass, -mass))
     assert lz == pytest.approx(mass * (5 * -1.0 - 5 * 3.0) + inertia * 2.0)
+
+
+def test_porosity_of_whole_lattice_periods_is_the_lattice_value():
+    """A rectangle of whole periods of a hexagonal packing holds exactly its share of
+    disc area, wherever it is put: porosity 1 − π/(2√3) (every disc touching six)."""
+    from balldem import Model
+
+    m = Model(100, 100, threads=1)
+    m.set_type(1, radius=1.0, density=1.0, normal_stiffness=1e6, shear_stiffness=1e6)
+    m.form_packing(21, 21, 1, x0=20, y0=20)
+    exact = 1 - math.pi / (2 * math.sqrt(3))
+    d = m.discs
+    xc, yc = float(d["x"].mean()), float(d["y"].mean())
+    for dx, dy, p in ((0.0, 0.0, 2), (0.37, 0.11, 3), (-0.9, 0.5, 4)):
+        box = Region(x=xc + dx, y=yc + dy, width=2.0 * p, height=2 * math.sqrt(3) * p)
+        assert measure.porosity(m, box) == pytest.approx(exact, abs=1e-12)
+    # a circle sees the lattice's discreteness but converges to the same value
+    assert measure.porosity(m, Region(x=xc, y=yc, radius=12.0)) == pytest.approx(exact, abs=0.02)
+    # outside the packing: all void
+    assert measure.porosity(m, Region(x=5.0, y=5.0, radius=3.0)) == 1.0
+
+
+def test_coordination_in_a_region_of_the_consolidated_packing(packing):
+    d = packing.discs
+    inner = Region(x=float(d["x"].mean()), y=float(d["y"].mean()), width=8.0, height=8.0)
+    assert measure.region_coordination(packing, inner) == pytest.approx(6.0)  # interior discs: all six
+    assert math.isnan(measure.region_coordination(packing, Region(x=1, y=1, radius=0.5)))
+
+
+def test_wall_stress_of_a_loaded_floor():
+    from balldem import Model
+
+    m = Model(40, 40, threads=1)
+    m.set_type(1, radius=1.0, density=2.0, normal_stiffness=1e6, shear_stiffness=1e6, friction=0.5)
+    m.set_type(2, normal_stiffness=1e6, shear_stiffness=1e6, friction=0.5)
+    m.define_wall("FLOOR", 20, 10, 0, 5, 5, type=2)
+    m.create_discs([17.0, 20.0, 23.0], [11.0, 11.0, 11.0], 1)
+    m.gravity = (0.0, -10.0)
+    m.set_local_damping(0.7)
+    m.cycle(5000)
+    weight = 3 * 2.0 * math.pi * 10.0
+    sn, tau = measure.wall_stress(m, "FLOOR")
+    assert sn == pytest.approx(weight / 10.0, rel=1e-6) and abs(tau) < 1e-6 * sn
+    assert measure.wall_stress(m, "FLOOR", length=6.0)[0] == pytest.approx(weight / 6.0, rel=1e-6)
+    with pytest.raises(InputError, match="length must be 'wall' or a positive length"):
+        measure.wall_stress(m, "FLOOR", length=0)
+
+
+def test_disc_area_in_a_rectangle_against_quadrature():
+    """The closed-form clipped disc area against adaptive quadrature of the chord,
+    split where the rectangle's edges cross the circle, on random configurations."""
+    from scipy.integrate import quad
+
+    rng = np.random.default_rng(2)
+    worst = 0.0
+    for _ in range(300):
+        xc, yc = rng.uniform(-1, 1, 2)
+        r = rng.uniform(0.3, 1.5)
+        x0, x1 = sorted(rng.uniform(-1.5, 1.5, 2))
+        y0, y1 = sorted(rng.uniform(-1.5, 1.5, 2))
+        box = Region(x=0.5 * (x0 + x1), y=0.5 * (y0 + y1), width=x1 - x0, height=y1 - y0)
+
+        def chord(x):
+            s = math.sqrt(max(0.0, r * r - (x - xc) ** 2))
+            return max(0.0, min(y1, yc + s) - max(y0, yc - s))
+
+        a, b = max(x0, xc - r), min(x1, xc + r)
+        cuts = [c for h in (y0, y1) if abs(h - yc) < r for c in (xc - math.sqrt(r * r - (h - yc) ** 2),
+                                                                xc + math.sqrt(r * r - (h - yc) ** 2)) if a < c < b]
+        edges = sorted([a, b] + cuts) if a < b else []
+        ref = sum(quad(chord, p, q, epsabs=1e-14, limit=200)[0] for p, q in zip(edges[:-1], edges[1:]))
+        worst = max(worst, abs(box.disc_area_inside(xc, yc, r) - ref))
+    assert worst < 1e-8
+    # and the lens of two circles: equal radii one radius apart
+    circle = Region(x=0.0, y=0.0, radius=1.0)
+    assert circle.disc_area_inside(1.0, 0.0, 1.0) == pytest.approx(2 * math.pi / 3 - math.sqrt(3) / 2, rel=1e-14)

@@ -13,7 +13,7 @@
 """
 
 from balldem.measure.boundary import (  # noqa: F401
-    corner_extent, packing_dimensions, platen_force, platen_gap, platen_stress, platen_width,
+    corner_extent, packing_dimensions, platen_force, platen_gap, platen_stress, platen_width, wall_stress,
 )
 from balldem.measure.contacts import contact_count, coordination_number, pair_gaps, sliding_fraction  # noqa: F401
 from balldem.measure.energy import energy_balance, start_energy_tracking, strain_energy  # noqa: F401
@@ -21,7 +21,8 @@ from balldem.measure.fabric import Fabric, fabric_tensor  # noqa: F401
 from balldem.measure.motion import kinetic_energy, momentum  # noqa: F401
 from balldem.measure.record import COLUMNS, Conventions, sample_dimensions, sample_row  # noqa: F401
 from balldem.measure.strain import strains_from  # noqa: F401
-from balldem.measure.stress import Region, bounding_area, stress_area, stress_sum, stress_tensor  # noqa: F401
+from balldem.measure.region import Region, porosity, region_coordination  # noqa: F401
+from balldem.measure.stress import bounding_area, stress_area, stress_sum, stress_tensor  # noqa: F401
 
 
 def inertial_number(strain_rate, diameter, density, pressure):

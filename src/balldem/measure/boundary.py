@@ -136,3 +136,30 @@ def stress_ratio_from(sigma_y, sigma_x):
     with np.errstate(divide="ignore", invalid="ignore"):
         r = np.divide(sigma_y, sigma_x)
     return float(r) if np.ndim(r) == 0 else r
+
+
+def wall_stress(model, name, length="wall"):
+    """(σ_n, τ): the force of the last cycle on wall ``name`` resolved on the wall's
+    unit normal n = (−sin θ, cos θ) and direction t = (cos θ, sin θ), over a length:
+    ``"wall"`` (default) its whole length h1 + h2, or a number (e.g. the width of the
+    sample that presses on it).  σ_n = |F·n| / L (the discs push on one face; the
+    sign says nothing about which), τ = F·t / L (PFC's wall stress)."""
+    walls = model.state.walls
+    k = walls.index(name)
+    WL = walls.data
+    if isinstance(length, str):
+        if length != "wall":
+            raise InputError(f"wall stress length must be 'wall' or a positive length, got {length!r}")
+        L_ = float(WL[L.W_H1, k] + WL[L.W_H2, k])
+    else:
+        try:
+            L_ = float(length)
+        except (TypeError, ValueError):
+            L_ = math.nan
+        if not (math.isfinite(L_) and L_ > 0):
+            raise InputError(f"wall stress length must be 'wall' or a positive length, got {length!r}")
+    t = float(WL[L.W_ANGLE, k])
+    fx, fy = float(WL[L.W_FX, k]), float(WL[L.W_FY, k])
+    fn = -fx * math.sin(t) + fy * math.cos(t)
+    ft = fx * math.cos(t) + fy * math.sin(t)
+    return abs(fn) / L_, ft / L_

@@ -26,47 +26,12 @@ circle or rectangle); ``area`` is then ignored.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-
 import numpy as np
 
 from balldem.errors import BoundaryCollapsedError, InputError
+from balldem.measure.region import Region
 
 AREA_CONVENTIONS = ("auto", "boundary", "bounding_box")
-
-
-@dataclass(frozen=True)
-class Region:
-    """A measurement region: a circle (``radius``) or an axis-aligned rectangle
-    (``width``, ``height``) centred at (``x``, ``y``)."""
-
-    x: float
-    y: float
-    radius: float | None = None
-    width: float | None = None
-    height: float | None = None
-
-    def __post_init__(self):
-        circle = self.radius is not None
-        rect = self.width is not None or self.height is not None
-        if circle == rect:
-            raise InputError("a Region is a circle (radius=...) or a rectangle (width=..., height=...), not both or neither")
-        for name in ("radius", "width", "height"):
-            v = getattr(self, name)
-            if v is not None and not (math.isfinite(v) and v > 0):
-                raise InputError(f"Region {name} must be a positive number, got {v!r}")
-        if rect and (self.width is None or self.height is None):
-            raise InputError("a rectangular Region needs both width and height")
-
-    @property
-    def area(self) -> float:
-        return math.pi * self.radius ** 2 if self.radius is not None else self.width * self.height
-
-    def contains(self, x, y):
-        x, y = np.asarray(x, float), np.asarray(y, float)
-        if self.radius is not None:
-            return (x - self.x) ** 2 + (y - self.y) ** 2 <= self.radius ** 2
-        return (np.abs(x - self.x) <= 0.5 * self.width) & (np.abs(y - self.y) <= 0.5 * self.height)
 
 
 def stress_sum(model):

@@ -1,0 +1,147 @@
+"""Measurement regions (PFC's measurement circles, and rectangles): what lies inside.
+
+* :class:`Region` — a circle or an axis-aligned rectangle;
+* :func:`porosity` — 1 − (area of the discs inside) / (region area), the disc areas
+  clipped to the region exactly (circle–circle lens; circle–rectangle by the
+  closed-form integral of the chord, ∫√(r² − u²) du = ½(u√(r² − u²) + r² asin(u/r)));
+* :func:`region_coordination` — contacts per disc for the discs whose centre lies
+  inside (PFC's convention for the coordination number in a measurement circle);
+* the stress in a region is :func:`balldem.measure.stress_tensor` with ``region=``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from balldem.errors import InputError
+
+
+@dataclass(frozen=True)
+class Region:
+    """A measurement region: a circle (``radius``) or an axis-aligned rectangle
+    (``width``, ``height``) centred at (``x``, ``y``)."""
+
+    x: float
+    y: float
+    radius: float | None = None
+    width: float | None = None
+    height: float | None = None
+
+    def __post_init__(self):
+        circle = self.radius is not None
+        rect = self.width is not None or self.height is not None
+        if circle == rect:
+            raise InputError("a Region is a circle (radius=...) or a rectangle (width=..., height=...), not both or neither")
+        for name in ("x", "y", "radius", "width", "height"):
+            v = getattr(self, name)
+            if v is not None and not math.isfinite(v):
+                raise InputError(f"Region {name} must be a finite number, got {v!r}")
+            if name not in ("x", "y") and v is not None and not v > 0:
+                raise InputError(f"Region {name} must be a positive number, got {v!r}")
+        if rect and (self.width is None or self.height is None):
+            raise InputError("a rectangular Region needs both width and height")
+
+    @property
+    def area(self) -> float:
+        return math.pi * self.radius ** 2 if self.radius is not None else self.width * self.height
+
+    def contains(self, x, y):
+        x, y = np.asarray(x, float), np.asarray(y, float)
+        if self.radius is not None:
+            return (x - self.x) ** 2 + (y - self.y) ** 2 <= self.radius ** 2
+        return (np.abs(x - self.x) <= 0.5 * self.width) & (np.abs(y - self.y) <= 0.5 * self.height)
+
+    def disc_area_inside(self, x, y, r):
+        """The area of the disc (x, y, r) that lies inside the region (exact)."""
+        if self.radius is not None:
+            return _lens(math.hypot(x - self.x, y - self.y), r, self.radius)
+        return _circle_in_rectangle(x, y, r, self.x - 0.5 * self.width, self.x + 0.5 * self.width,
+                                    self.y - 0.5 * self.height, self.y + 0.5 * self.height)
+
+
+def _lens(d, r, R):
+    """Area of the intersection of circles of radii r and R whose centres are d apart."""
+    if d >= r + R:
+        return 0.0
+    if d <= abs(R - r):
+        return math.pi * min(r, R) ** 2
+    a = r * r * math.acos(max(-1.0, min(1.0, (d * d + r * r - R * R) / (2 * d * r))))
+    b = R * R * math.acos(max(-1.0, min(1.0, (d * d + R * R - r * r) / (2 * d * R))))
+    c = 0.5 * math.sqrt(max(0.0, (-d + r + R) * (d + r - R) * (d - r + R) * (d + r + R)))
+    return a + b - c
+
+
+def _chord_integral(u, r):
+    """∫₀ᵘ √(r² − t²) dt for |u| ≤ r."""
+    u = max(-r, min(r, u))
+    return 0.5 * (u * math.sqrt(max(0.0, r * r - u * u)) + r * r * math.asin(u / r))
+
+
+def _circle_in_rectangle(xc, yc, r, x0, x1, y0, y1):
+    """Area of the disc (xc, yc, r) inside [x0, x1] × [y0, y1]: ∫ (top − bottom) dx over
+    the pieces where top = min(y1, yc + s), bottom = max(y0, yc − s), s = √(r² − (x − xc)²),
+    each piece integrated in closed form."""
+    a, b = max(x0, xc - r), min(x1, xc + r)
+    if a >= b or y0 >= yc + r or y1 <= yc - r:
+        return 0.0
+    cuts = {a, b}
+    for h in (abs(y1 - yc), abs(y0 - yc)):  # where each edge line crosses the circle
+        if h < r:
+            w = math.sqrt(r * r - h * h)
+            cuts |= {xc - w, xc + w}
+    pts = sorted(c for c in cuts if a <= c <= b)
+    total = 0.0
+    for p, q in zip(pts[:-1], pts[1:]):
+        if q <= p:
+            continue
+        m = 0.5 * (p + q)
+        s = math.sqrt(max(0.0, r * r - (m - xc) ** 2))
+        top_is_circle = yc + s < y1
+        bottom_is_circle = yc - s > y0
+        if (y1 if not top_is_circle else yc + s) <= (y0 if not bottom_is_circle else yc - s):
+            continue
+        chord = _chord_integral(q - xc, r) - _chord_integral(p - xc, r)  # ∫ s dx
+        top = yc * (q - p) + chord if top_is_circle else y1 * (q - p)
+        bottom = yc * (q - p) - chord if bottom_is_circle else y0 * (q - p)
+        total += top - bottom
+    return total
+
+
+def _region(region):
+    if not isinstance(region, Region):
+        raise InputError(f"region must be a balldem.measure.Region, got {type(region).__name__}")
+    return region
+
+
+def porosity(model, region):
+    """1 − (area of the discs inside ``region``) / (its area), the discs clipped exactly."""
+    region = _region(region)
+    d = model.discs
+    reach = (region.radius if region.radius is not None else 0.5 * math.hypot(region.width, region.height))
+    near = np.hypot(d["x"] - region.x, d["y"] - region.y) <= reach + d["radius"]
+    solid = sum(region.disc_area_inside(float(x), float(y), float(r))
+                for x, y, r in zip(d["x"][near], d["y"][near], d["radius"][near]))
+    return 1.0 - solid / region.area
+
+
+def region_coordination(model, region, walls=True):
+    """Mean number of contacts (positive stored normal force, :mod:`balldem.measure.contacts`)
+    of the discs whose centre lies inside ``region``; NaN when none does."""
+    region = _region(region)
+    d = model.discs
+    inside = region.contains(d["x"], d["y"])
+    if not inside.any():
+        return float("nan")
+    count = np.zeros(d.size, np.int64)
+    c = model.contacts
+    c = c[c["fn"] > 0]
+    np.add.at(count, c["disc1"] - 1, 1)
+    np.add.at(count, c["disc2"] - 1, 1)
+    if walls:
+        w = model.wall_contacts
+        w = w[w["fn"] > 0]
+        np.add.at(count, w["disc"] - 1, 1)
+    return float(count[inside].mean())
