@@ -112,7 +112,7 @@ def test_coordination_and_contact_counts(packing):
     assert ndw == 0 and ndd > 0
     assert measure.coordination_number(m) == pytest.approx(2 * ndd / m.n)
     c = m.contacts
-    assert abs(len(c) - ndd) <= 2  # the two definitions of docs/measurements.md, one motion step apart
+    assert len(c) == ndd  # one definition of a contact (docs/measurements.md)
     assert 0.0 <= measure.sliding_fraction(m) <= 1.0
     # a FORM packing: 3·(rows·(ncols−1)) + ... exactly the lattice's bonds
     assert 5.0 < measure.coordination_number(m) < 6.0

@@ -1,12 +1,12 @@
 """Contact counts, coordination and sliding (thesis 7.3.4: "the total number of
 non-zero contacts").
 
-A *contact* here is a listed pair whose stored normal force is positive (the
-force of the last cycle; a disc pair is touching when its overlap is positive,
-and a touching pair has a positive normal force after the next force update).
-:attr:`balldem.Model.contacts` lists the pairs whose overlap is positive *now*,
-from the current positions; right after a cycle the two can differ by the pairs
-that closed or opened during the last motion step.
+A *contact* is a listed pair whose stored normal force — the force of the last
+cycle — is positive (:meth:`balldem.model.contacts.ContactLists.count`, exposed as
+:meth:`balldem.Model.contact_count`).  :attr:`balldem.Model.contacts` lists the same
+pairs, with their geometry (normal, overlap) from the current positions, so
+``len(model.contacts) == contact_count(model)[0]`` always; the overlap of a pair
+that opened during the last motion step can be ≤ 0 there.
 """
 
 from __future__ import annotations
@@ -26,9 +26,9 @@ def contact_stress_and_counts(model):
 
 
 def contact_count(model):
-    """(disc–disc, disc–wall) contacts carrying force (stored normal force > 0)."""
-    _, ndd, ndw = contact_stress_and_counts(model)
-    return int(ndd), int(ndw)
+    """(disc–disc, disc–wall) contacts: listed pairs with a positive stored normal force
+    (:meth:`balldem.Model.contact_count`, the one definition)."""
+    return model.contact_count()
 
 
 def coordination_number(model, walls=True):

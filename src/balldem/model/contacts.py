@@ -132,10 +132,17 @@ class ContactLists:
         return i, int(self.pj[k])
 
     # ------------------------------------------------------------- records
+    def count(self):
+        """(disc–disc, disc–wall) contacts: listed pairs whose stored normal force (the
+        force of the last cycle) is positive.  This is the one definition of a contact;
+        :meth:`records` and :meth:`wall_records` list the same pairs."""
+        return int(np.count_nonzero(self.pfn > 0)), int(np.count_nonzero(self.wall_fn > 0))
+
     def records(self, discs, sliding):
-        """Disc–disc contacts with overlap (:data:`CONTACT_DTYPE`), disc1 < disc2, the
-        normal from disc1 to disc2; ``sliding(fn, fs, type_i, type_j)`` marks contacts
-        at the Coulomb limit."""
+        """Disc–disc contacts (:meth:`count`) as :data:`CONTACT_DTYPE`, disc1 < disc2,
+        the normal from disc1 to disc2 and the overlap from the current positions (it
+        can be ≤ 0 for a pair that opened in the last motion step);
+        ``sliding(fn, fs, type_i, type_j)`` marks contacts at the Coulomb limit."""
         n = discs.n
         D = discs.D
         i = np.repeat(np.arange(n), np.diff(self.start))
@@ -144,7 +151,7 @@ class ContactLists:
         dy = D[L.Y, j] - D[L.Y, i]
         d = np.hypot(dx, dy)
         u = D[L.RADIUS, i] + D[L.RADIUS, j] - d
-        sel = u > 0
+        sel = self.pfn > 0  # a contact: a positive stored normal force (see count)
         i, j, dx, dy, d, u = i[sel], j[sel], dx[sel], dy[sel], d[sel], u[sel]
         out = np.zeros(i.size, CONTACT_DTYPE)
         nx, ny = dx / d, dy / d
@@ -161,8 +168,8 @@ class ContactLists:
         return out
 
     def wall_records(self, discs, walls, sliding, wall_type_index):
-        """Disc–wall contacts with overlap (:data:`WALL_CONTACT_DTYPE`), the normal from
-        the wall to the disc."""
+        """Disc–wall contacts (:meth:`count`) as :data:`WALL_CONTACT_DTYPE`, the normal
+        from the wall to the disc, the overlap from the current positions."""
         D = discs.D
         WL = walls.data
         rows = []
@@ -174,7 +181,7 @@ class ContactLists:
             dx, dy = D[L.X, i] - px, D[L.Y, i] - py
             d = float(np.hypot(dx, dy))
             u = D[L.RADIUS, i] - d
-            if u <= 0 or d == 0:
+            if not self.wall_fn[k] > 0 or d == 0:
                 continue
             nx, ny = dx / d, dy / d
             a = D[L.RADIUS, i] - 0.5 * u

@@ -564,18 +564,27 @@ class Model:
         _, _, MU, COH = self.types.pair_tables()
         return np.abs(fs) >= MU[ti, tj] * fn + COH[ti, tj] - 1e-12 * np.maximum(np.abs(fs), 1.0)
 
+    def contact_count(self):
+        """(disc–disc, disc–wall) contacts: pairs whose stored normal force (the force of
+        the last cycle) is positive — the one definition of a contact
+        (:meth:`balldem.model.contacts.ContactLists.count`); ``len(model.contacts)`` is
+        the first number."""
+        self.ensure_lists()
+        return self.state.contacts.count()
+
     @property
     def contacts(self):
-        """Snapshot of the disc–disc contacts with overlap (fields: disc1, disc2, x, y
-        (contact point), nx, ny (unit normal from disc1 to disc2), overlap, fn, fs
-        (force on disc2 along n and t = (−ny, nx)), sliding)."""
+        """Snapshot of the disc–disc contacts (see :meth:`contact_count`) (fields: disc1,
+        disc2, x, y (contact point), nx, ny (unit normal from disc1 to disc2), overlap
+        (from the current positions), fn, fs (force on disc2 along n and t = (−ny, nx)),
+        sliding)."""
         self.ensure_lists()
         return self.state.contacts.records(self.state.discs, self._sliding)
 
     @property
     def wall_contacts(self):
-        """Snapshot of the disc–wall contacts with overlap (fields: disc, wall, x, y, nx,
-        ny (from the wall to the disc), overlap, fn, fs, sliding)."""
+        """Snapshot of the disc–wall contacts (see :meth:`contact_count`) (fields: disc,
+        wall, x, y, nx, ny (from the wall to the disc), overlap, fn, fs, sliding)."""
         self.ensure_lists()
         return self.state.contacts.wall_records(self.state.discs, self.state.walls, self._sliding,
                                                 self.wall_type_index())
