@@ -6,6 +6,8 @@ from tests.experiments.test_imports import import_cycles, import_graph
 
 GRAPH = import_graph("balldem")
 BASE = {"balldem.errors", "balldem.atomic", "balldem._version"}  # below every layer
+#: imports against the layers, each with its reason (and no cycle: test_no_import_cycles_in_src)
+ALLOWED = {("balldem.model.model", "balldem.io.vtk"): "Model.write_vtk, the VTK entry point users expect"}
 
 
 def _imports(package):
@@ -18,7 +20,8 @@ def _imports(package):
 
 def _outside(package, allowed):
     return sorted((m, t) for m, t in _imports(package)
-                  if not any(t == a or t.startswith(a + ".") for a in allowed) and t not in BASE)
+                  if not any(t == a or t.startswith(a + ".") for a in allowed) and t not in BASE
+                  and (m, t) not in ALLOWED)
 
 
 def test_the_import_graph_is_read():

@@ -294,3 +294,23 @@ def test_bad_model_arguments(tmp_path):
     with pytest.raises(InputError, match=r"points must be a \(P, 2\) or \(P, 3\) array"):
         write_polydata(tmp_path / "p.vtp", np.zeros((3, 4)))
     assert not list(tmp_path.glob("*"))
+
+
+def test_model_write_vtk_entry_point(tmp_path):
+    """Model.write_vtk(path) (issue 11's entry point) writes what write_model_vtk writes,
+    readable by VTK's XML readers."""
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    from tests.model.gas import gas_model
+
+    m = gas_model(friction=0.3)
+    m.cycle(300)
+    m.write_vtk(tmp_path / "frame")
+    reader = vtk.vtkXMLPolyDataReader()
+    reader.SetFileName(str(tmp_path / "frame_discs.vtp"))
+    reader.Update()
+    out = reader.GetOutput()
+    assert out.GetNumberOfPoints() == m.n
+    np.testing.assert_array_equal(vtk_to_numpy(out.GetPointData().GetArray("radius")), m.discs["radius"])
+    assert (tmp_path / "frame.vtm").is_file()

@@ -595,6 +595,16 @@ class Model:
         and moment on each wall from the last cycle, and its end points)."""
         return self.state.walls.records()
 
+    def write_vtk(self, path, **options):
+        """Write the model as it is now for ParaView: discs, contacts, wall contacts and
+        walls, binary and compressed, with a ``.vtm`` index (``<path>.vtm``); see
+        :func:`balldem.io.vtk.write_model_vtk` for the files and ``options``, and
+        :class:`balldem.io.vtk.VtkSeries` for a series written by a writer on a trigger.
+        (The one call from the model up into ``io``: a convenience users expect.)"""
+        from balldem.io.vtk import write_model_vtk
+
+        return write_model_vtk(self, path, **options)
+
     # ------------------------------------------------------------------ state
     def state_dict(self):
         """Everything needed to continue exactly: see :mod:`balldem.model.serialize`."""
