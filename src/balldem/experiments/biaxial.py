@@ -93,7 +93,7 @@ class BiaxialParameters(SampleParameters):
 
 
 class _Recorder:
-    """Per-cycle record of the shearing stage (an observer, thesis 7.3.3 fig 7.3)."""
+    """Per-cycle record of the shearing stage (a writer on a trigger, thesis 7.3.3 fig 7.3)."""
 
     def __init__(self, test, model):
         self.t = test
