@@ -458,8 +458,10 @@ class Model:
     def cycle(self, n, progress=None):
         """Run ``n`` calculation cycles (BALL's CYCLE N).
 
-        ``progress``: True to report cycles done, rate and time left on stderr;
-        None (default) reports only on a terminal and for runs long enough to matter.
+        ``progress``: True to show a progress bar (cycles done, rate, time left) on
+        stderr, False never; None (default) shows it only where a person is watching
+        (a terminal or a Jupyter kernel) and only for runs longer than a second
+        (:mod:`balldem.model.progress`).
         Writers attached with :meth:`attach` run when their triggers fire.
         """
         n = integer("n", n, minimum=0)
