@@ -7,7 +7,8 @@ from tests.experiments.test_imports import import_cycles, import_graph
 GRAPH = import_graph("balldem")
 BASE = {"balldem.errors", "balldem.atomic", "balldem._version"}  # below every layer
 #: imports against the layers, each with its reason (and no cycle: test_no_import_cycles_in_src)
-ALLOWED = {("balldem.model.model", "balldem.io.vtk"): "Model.write_vtk, the VTK entry point users expect"}
+ALLOWED = {("balldem.model.model", "balldem.io.vtk"): "Model.write_vtk, the VTK entry point users expect",
+           ("balldem.model.model", "balldem.plot.assembly"): "Model._repr_png_, the picture Jupyter shows"}
 
 
 def _imports(package):

@@ -74,3 +74,19 @@ class BiaxialResult:
     consolidation: dict = field(default_factory=dict)
     platen_names: tuple = ("BOT", "TOP")
     full_record: np.ndarray | None = None  # RECORD_DTYPE, every cycle of shearing
+
+    def _repr_png_(self):
+        """The stress ratio–strain curves (figs 8.32, 8.47), for Jupyter."""
+        from balldem.plot.assembly import png_bytes
+        from balldem.plot.biaxial import strain_curves_figure
+
+        return png_bytes(strain_curves_figure(self))
+
+    def __repr__(self):
+        p = self.parameters
+        peak = int(np.nanargmax(self.record["stress_ratio"])) if len(self.record) else None
+        at = (f", peak stress ratio {self.record['stress_ratio'][peak]:.4g} at "
+              f"{self.record['axial_strain_pct'][peak]:.3g} %") if peak is not None else ""
+        return (f"BiaxialResult({p.get('discs', len(self.radius))} discs, {len(self.record)} records to "
+                f"{self.record['axial_strain_pct'][-1]:.3g} % axial strain{at})" if len(self.record)
+                else f"BiaxialResult({len(self.radius)} discs, no records)")

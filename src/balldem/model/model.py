@@ -626,6 +626,15 @@ class Model:
         """A model continuing exactly from the checkpoint ``path``."""
         return load_checkpoint(path, cls)
 
+    def _repr_png_(self):
+        """The assembly as a picture, for Jupyter (:func:`balldem.plot.assembly.assembly_png`;
+        like :meth:`write_vtk`, a convenience that calls up into a higher layer)."""
+        if self.n == 0:
+            return None
+        from balldem.plot.assembly import assembly_png
+
+        return assembly_png(self)
+
     def __repr__(self):
         return (f"Model({self.width} x {self.height}, {self.n} discs, {len(self.state.walls)} walls, "
                 f"cycle {self.cycles}, time {self.time:.6g})")

@@ -120,3 +120,21 @@ def save_assembly_picture(model, path, *, format=None, **kwargs):
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, format=fmt)
     return path
+
+
+def png_bytes(fig, dpi=80):
+    """A figure as PNG bytes (what Jupyter's ``_repr_png_`` returns)."""
+    import io
+
+    buf = io.BytesIO()
+    FigureCanvasAgg(fig)
+    fig.savefig(buf, format="png", dpi=dpi)
+    return buf.getvalue()
+
+
+def assembly_png(model, **kwargs):
+    """The assembly picture of ``model`` as PNG bytes (disc numbers only for small
+    packings); :meth:`balldem.Model._repr_png_` shows it in a notebook."""
+    kwargs.setdefault("numbers", model.n <= 200)
+    kwargs.setdefault("figsize", (5.0, 5.0))
+    return png_bytes(draw_assembly(model, **kwargs))
