@@ -142,7 +142,7 @@ def wall_stress(model, name, length="wall"):
     """(σ_n, τ): the force of the last cycle on wall ``name`` resolved on the wall's
     unit normal n = (−sin θ, cos θ) and direction t = (cos θ, sin θ), over a length:
     ``"wall"`` (default) its whole length h1 + h2, or a number (e.g. the width of the
-    sample that presses on it).  σ_n = |F·n| / L (the discs push on one face; the
+    sample that presses on it).  σ_n = ``|F·n| / L`` (the discs push on one face; the
     sign says nothing about which), τ = F·t / L (PFC's wall stress)."""
     walls = model.state.walls
     k = walls.index(name)

@@ -75,7 +75,7 @@ def _lens(d, r, R):
 
 
 def _chord_integral(u, r):
-    """∫₀ᵘ √(r² − t²) dt for |u| ≤ r."""
+    """∫₀ᵘ √(r² − t²) dt for ``|u| ≤ r``."""
     u = max(-r, min(r, u))
     return 0.5 * (u * math.sqrt(max(0.0, r * r - u * u)) + r * r * math.asin(u / r))
 

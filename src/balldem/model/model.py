@@ -151,7 +151,20 @@ class Model:
 
     # ------------------------------------------------------------------ discs
     def create_discs(self, x, y, type):
-        """Create discs of one type at the given centres; returns their numbers (1-based)."""
+        """Create discs of one type at the given centres (BALL's CREATE, for many).
+
+        Parameters
+        ----------
+        x, y : array_like
+            Centres, equal lengths, inside the working space 0 ≤ x ≤ width, 0 ≤ y ≤ height.
+        type : int
+            A type with a radius (and, before cycling, density and stiffnesses).
+
+        Returns
+        -------
+        numpy.ndarray
+            The new discs' numbers (1-based, stable).
+        """
         x = np.atleast_1d(np.asarray(x, float))
         y = np.atleast_1d(np.asarray(y, float))
         if x.shape != y.shape or x.ndim != 1:
@@ -227,7 +240,9 @@ class Model:
         self.fix(discs, spin=True)
 
     def set_velocity(self, disc, vx=None, vy=None, spin=None):
-        """Set a disc's velocity components and/or spin (those given)."""
+        """Set any of a disc's velocity components ``vx``, ``vy`` (length per unit time)
+        and ``spin`` (radians per unit time, anticlockwise); those not given are kept.
+        Velocities are those of the half step (central differences)."""
         d = self.state.discs
         i = d.slot_of(disc)
         for name, value, row in (("vx", vx, L.VX), ("vy", vy, L.VY), ("spin", spin, L.SPIN)):
@@ -235,7 +250,8 @@ class Model:
                 d.D[row, i] = real(name, value)
 
     def apply_force(self, disc, fx=0.0, fy=0.0, moment=0.0):
-        """Constant external force and moment on a disc, added every cycle."""
+        """A constant external force (``fx``, ``fy``) and ``moment`` (anticlockwise) on disc
+        ``disc``, added to its contact forces every cycle until changed (0 removes it)."""
         d = self.state.discs
         i = d.slot_of(disc)
         d.D[L.APPLIED_FX, i] = real("fx", fx)
@@ -259,7 +275,30 @@ class Model:
 
     # ------------------------------------------------------------------ walls
     def define_wall(self, name, xc, yc, angle_deg, h1, h2, vx=0.0, vy=0.0, spin_deg=0.0, type=1):
-        """BALL's DEFWALL; see :mod:`balldem.model.walls`.  Returns the wall index (0-based)."""
+        """BALL's DEFWALL: a wall segment (see :mod:`balldem.model.walls`).
+
+        Parameters
+        ----------
+        name : str
+            Up to 16 characters, stored upper case, unique.
+        xc, yc : float
+            Centre.
+        angle_deg : float
+            Direction of the segment, degrees anticlockwise from x.
+        h1, h2 : float
+            Extents behind and ahead of the centre along that direction (h1 + h2 > 0).
+        vx, vy : float, optional
+            Translational velocity (length per unit time); walls are kinematic.
+        spin_deg : float, optional
+            Rotational velocity about the centre, degrees per unit time.
+        type : int, optional
+            The type whose stiffnesses and friction its contacts use (default 1).
+
+        Returns
+        -------
+        int
+            The wall's index (0-based; :attr:`walls` lists them in this order).
+        """
         k = self.state.walls.define(name, xc, yc, angle_deg, h1, h2, vx, vy, spin_deg, type)
         self.state.contacts.stale = True
         self._timestep = None
@@ -514,10 +553,22 @@ class Model:
 
     # ------------------------------------------------------------------ writers
     def attach(self, writer, trigger):
-        """Call ``writer(model)`` when ``trigger`` fires: a :class:`~balldem.model.triggers.Trigger`,
-        or an integer N for every N cycles from now (like ASE observers; BALL's
-        HISTORY REPEAT and PLOT intervals are writers too).  Returns a handle for
-        :meth:`detach`."""
+        """Run a writer while cycling (HOOMD-blue's writers on triggers; ASE's observers).
+
+        Parameters
+        ----------
+        writer : callable
+            Called as ``writer(model)`` with this model, after the cycle at which the
+            trigger fires (its return value is ignored; an exception stops the run).
+        trigger : int or balldem.model.triggers.Trigger
+            N: every N cycles from now; or ``Periodic(N, phase)``, ``After(c1, c2, …)``
+            or a Trigger of your own.
+
+        Returns
+        -------
+        int
+            A handle for :meth:`detach`.
+        """
         if not isinstance(trigger, Trigger):
             trigger = Periodic(integer("interval", trigger, minimum=1), phase=self.cycles)
         return self.writers.attach(writer, trigger)
@@ -593,8 +644,10 @@ class Model:
 
     @property
     def walls(self):
-        """Snapshot of the walls (centre, angle, extents, velocities, type, the force
-        and moment on each wall from the last cycle, and its end points)."""
+        """Snapshot of the walls as a structured array, in definition order (fields:
+        name, xc, yc, angle_deg, h1, h2, vx, vy, spin_deg, type, fx, fy, moment (the
+        force and moment on the wall from the discs in the last cycle), x1, y1, x2, y2
+        (its end points))."""
         return self.state.walls.records()
 
     def write_vtk(self, path, **options):

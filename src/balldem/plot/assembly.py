@@ -35,15 +35,32 @@ def grid_shape(width, height, nbox):
 
 
 def draw_assembly(model, *, window=None, grid=None, title=None, heading=None, numbers=True,
-                  contact_forces=False, ax=None, figsize=(7.0, 7.0), dpi=100):
-    """Draw ``model`` and return the :class:`matplotlib.figure.Figure`.
+                  contact_forces=False, ax=None, figsize=(7.0, 7.0), dpi=100, length_unit=None):
+    """Draw ``model`` as thesis fig 7.5 does and return the :class:`matplotlib.figure.Figure`:
+    discs as circles with a radius line marking their rotation, walls, the grid.
 
-    window: (xl, xu, yl, yu) area drawn; default the working space.
-    grid: (nx, ny) grid boxes drawn over the working space, or None for none.
-    title: title text; default "cycle N" (with ``heading`` above it if given).
-    numbers: write each disc's number inside it.
-    contact_forces: draw disc–disc contact normal forces as lines between centres.
-    ax: an existing Axes to draw into (its figure is returned).
+    Parameters
+    ----------
+    window : tuple of float, optional
+        (xl, xu, yl, yu), the area drawn; default the working space.
+    grid : tuple of int, optional
+        (nx, ny) grid boxes drawn over the working space (BALL's NBOX); None for none.
+    title : str, optional
+        Title text; default "cycle N" (with ``heading`` above it if given).
+    heading : str, optional
+        A line above the title (BALL's heading).
+    numbers : bool
+        Write each disc's number inside it (default True).
+    contact_forces : bool
+        Draw the disc–disc contact normal forces as lines between centres, their
+        width proportional to the force (default False).
+    ax : matplotlib.axes.Axes, optional
+        An existing Axes to draw into (its figure is returned).
+    figsize, dpi
+        Size of a new figure.
+    length_unit : str, optional
+        The model's length unit for the axis labels ("x [m]"); default "x [length]"
+        (balldem's units are whatever the model's inputs used).
     """
     if ax is None:
         fig = Figure(figsize=figsize, dpi=dpi)
@@ -58,8 +75,9 @@ def draw_assembly(model, *, window=None, grid=None, title=None, heading=None, nu
     ax.set_xlim(xl, xu)
     ax.set_ylim(yl, yu)
     ax.set_aspect("equal")
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
+    unit = length_unit or "length"
+    ax.set_xlabel(f"x [{unit}]")
+    ax.set_ylabel(f"y [{unit}]")
     if grid is not None:
         nx, ny = grid
         xs = np.linspace(0.0, W, int(nx) + 1)

@@ -197,8 +197,8 @@ def deformation_figure(result, snapshot=None, *, strain_pct=None, gap_threshold=
     ax.set_xlim(xl, xu)
     ax.set_ylim(yl, yu)
     ax.set_aspect("equal")
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
+    ax.set_xlabel("x [length]")
+    ax.set_ylabel("y [length]")
     handles = []
 
     circles = [Circle((float(a), float(b)), float(r)) for a, b, r in zip(x, y, radius)]
