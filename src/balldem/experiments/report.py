@@ -122,12 +122,13 @@ def _figure_rows(out, figures, in_series, ok, data):
 
 
 def _observation_rows(observations, in_series, data):
-    """([(observation, verdict)] of those this series measures, [ids of the others],
-    {id: verdict} of all)."""
+    """([(observation, verdict)] of those this series measures — all of whose tests it
+    ran —, [ids of the others], {id: verdict} of all)."""
     verdicts, rows, outside = {}, [], []
     for o in observations:
-        if not any(t in in_series for t in o.tests):
-            v = c8.Verdict("not measured: its tests are not in this series", c8.NOT_MEASURED)
+        if not all(t in in_series for t in o.tests):
+            missing = ", ".join(t for t in o.tests if t not in in_series)
+            v = c8.Verdict(f"not measured: its tests {missing} are not in this series", c8.NOT_MEASURED)
             outside.append(o.id)
         else:
             v = c8.evaluate(o, data)
