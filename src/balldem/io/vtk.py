@@ -72,12 +72,12 @@ model time (which RETURN does not reset) or, on request, the cycle.
 from __future__ import annotations
 
 import os
-import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
 
+from balldem.atomic import atomic_write_path
 from balldem.errors import InputError
 from balldem.measure import shear_bands as sb
 from balldem.model.validate import real
@@ -170,20 +170,7 @@ def _cells(conn, per, npoints, what):
 def _replace_into(path, write_tmp):
     """Write through ``write_tmp(tmp_path)`` to a temporary name beside ``path`` and
     rename it over ``path``: a reader never sees half a file under the final name."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        write_tmp(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-    return path
+    return atomic_write_path(path, write_tmp)
 
 
 def write_polydata(path, points, *, verts=None, lines=None, point_data=None, cell_data=None, field_data=None,
