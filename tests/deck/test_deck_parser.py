@@ -8,13 +8,15 @@ from balldem.deck.parser import parse_text
 from balldem.errors import DeckError
 
 
-def parse(body, head="START\n10 10 4 10 2\nheading\n"):
-    return parse_text(head + body, "t.ball").statements
+def parse(body, head="START\n10 10 4 100 2\nheading\n", check=False):
+    """The statements of a deck: syntax only (the checks of what the deck set up are
+    tested in test_deck_check.py)."""
+    return parse_text(head + body, "t.ball", check=check).statements
 
 
-def err(body, head="START\n10 10 4 10 2\nheading\n"):
+def err(body, head="START\n10 10 4 100 2\nheading\n", check=False):
     with pytest.raises(DeckError) as e:
-        parse(body, head)
+        parse(body, head, check)
     return str(e.value)
 
 
@@ -39,6 +41,26 @@ def test_fortran_integers():
     for bad in ("4.0", "1E3", "x"):
         with pytest.raises(ValueError):
             parse_int(bad)
+    assert parse_int("9223372036854775807") == 2 ** 63 - 1 and parse_int("-9223372036854775808") == -2 ** 63
+    assert parse_int("000000000000000000000000042") == 42
+    for big in ("9223372036854775808", "-9223372036854775809", "9" * 5000):
+        with pytest.raises(OverflowError):
+            parse_int(big)
+
+
+def test_integer_beyond_64_bits_refused_with_the_command():
+    assert err("CYCLE\n" + "9" * 5000 + "\n").startswith("t.ball:5: CYCLE: N = '99999")
+    assert "is out of range (integers must lie within ±9223372036854775807" in err("CYCLE 9223372036854775808\n")
+
+
+def test_byte_order_mark_and_line_ends():
+    st = parse_text("\ufeffSTART\r\n10 10 4 100 2\r\nh\rCYCLE 1\n", "t.ball", check=False).statements
+    assert [s.name for s in st] == ["START", "CYCLE"] and st[1].line.number == 4
+
+
+def test_echo_is_capped():
+    st = parse("DEFWALL " + "W" * 300 + " 1 1 0 1 1 0 0 0 2\n")[1]
+    assert st.echo().startswith("DEFWALL " + "W" * 40 + "... 1.0") and len(st.echo()) < 120
 
 
 def test_overflowing_real_refused():
@@ -79,7 +101,7 @@ def test_comments_and_blank_lines_and_case():
 
 
 def test_start_heading_and_values():
-    st = parse_text("* deck\nSTART 10 20 4 10 2\n\nMy heading, with commas\nCYCLE 1\n", "t.ball").statements
+    st = parse_text("* deck\nSTART 10 20 4 10 2\n\nMy heading, with commas\nCYCLE 1\n", "t.ball", check=False).statements
     assert st[0].values == {"W": 10.0, "H": 20.0, "NBOX": 4, "NBALL": 10, "NWALL": 2}
     assert st[0].heading == "My heading, with commas"
     assert st[1].name == "CYCLE"
@@ -123,27 +145,52 @@ def test_restart_first_and_after_stop():
     assert st[0].values["FILE"] == "other.npz"
 
 
+def test_restart_file_on_the_next_line():
+    # as the command reference shows it: RESTART, then [FILE] on the next line
+    st = parse_text("RESTART\n* the file\nrun1/restart.npz\nCYCLE 5\n", "t.ball").statements
+    assert [s.name for s in st] == ["RESTART", "CYCLE"] and st[0].values["FILE"] == "run1/restart.npz"
+    assert st[0].last_line == 3
+    # the next line is a command, or more than one word: RESTART has no file
+    for text in ("RESTART\nCYCLE 5\n", "RESTART\nZERO\n", "RESTART\nCYCL\n10\n"):
+        st = parse_text(text, "t.ball").statements
+        assert st[0].values["FILE"] is None and st[1].name in ("CYCLE", "ZERO"), text
+    st = parse_text("START\n10 10 4 100 2\nh\nSTOP\nRESTART\nsaved.npz\nZERO\n", "t.ball").statements
+    assert st[2].values["FILE"] == "saved.npz" and st[3].name == "ZERO"
+
+
+def test_every_example_of_the_reference_parses():
+    """The reference (docs/deck/commands.md) and the parser agree on every command's syntax."""
+    for c in COMMANDS:
+        if c.name in ("ISET", "RSET"):
+            continue
+        head = "" if c.name in ("START", "RESTART") else "START\n10 10 4 100 2\nheading\n"
+        after = "RESTART" if c.name == "STOP" else "ZERO"  # the example takes all its lines, no more
+        st = parse_text(head + c.example + "\n" + after + "\n", "t.ball", check=False).statements
+        assert [s.name for s in st[-2:]] == [c.name, after], c.name
+        assert st[-1].line.number == len((head + c.example).splitlines()) + 1, c.name
+
+
 # ----------------------------------------------------------------------------- errors
 
 def test_missing_values_named():
     msg = err("FORM\n4 5 1\nCYCLE 10\n")
-    assert msg.startswith("t.ball:4: FORM expects NCOLS NROWS ITYPE RAD [X0 Y0], got 3 values")
+    assert msg.startswith("t.ball:4: FORM: expects NCOLS NROWS ITYPE RAD [X0 Y0], got 3 values")
     assert "line 6 is the command CYCLE" in msg
 
 
 def test_missing_values_at_end_of_deck():
-    assert err("CYCLE\n").startswith("t.ball:4: CYCLE expects N, got 0 values")
+    assert err("CYCLE\n").startswith("t.ball:4: CYCLE: expects N, got 0 values")
 
 
 def test_extra_values():
-    assert err("CYCLE\n100 200\n").startswith("t.ball:5: CYCLE expects N, got 2 values (too many)")
-    assert err("ZERO 3\n").startswith("t.ball:4: ZERO takes no values, got 1 values (too many)")
-    assert "FORM expects" in err("FORM 4 5 1 1.0 2.0\n")
+    assert err("CYCLE\n100 200\n").startswith("t.ball:5: CYCLE: expects N, got 2 values (too many)")
+    assert err("ZERO 3\n").startswith("t.ball:4: ZERO: takes no values, got 1 values (too many)")
+    assert "FORM: expects" in err("FORM 4 5 1 1.0 2.0\n")
 
 
 def test_stray_values_after_a_command():
     msg = err("CYCLE\n100\n200\n")
-    assert msg.startswith("t.ball:6: CYCLE (line 4) expects N, got more values")
+    assert msg.startswith("t.ball:6: CYCLE: (line 4) expects N, got more values")
 
 
 def test_wrong_types():
@@ -161,22 +208,22 @@ def test_unknown_command_suggests():
 
 
 def test_commands_before_start():
-    with pytest.raises(DeckError, match=r"^t.ball:2: RADIUS before START: the first command must be START or RESTART"):
+    with pytest.raises(DeckError, match=r"^t.ball:2: RADIUS: comes before START; the first command must be START or RESTART"):
         parse_text("* x\nRADIUS\n1 1\n", "t.ball")
     with pytest.raises(DeckError, match="empty"):
         parse_text("* nothing\n\n", "t.ball")
-    with pytest.raises(DeckError, match="START must be the first command"):
+    with pytest.raises(DeckError, match="START: must be the first command"):
         parse("START\n1 1 1 1 1\nh\n")
 
 
 def test_start_needs_heading():
-    with pytest.raises(DeckError, match="t.ball:1: START must be followed by a heading line"):
+    with pytest.raises(DeckError, match="t.ball:1: START: must be followed by a heading line"):
         parse_text("START\n10 10 4 10 2\n", "t.ball")
 
 
 def test_only_restart_after_stop():
-    assert err("STOP\nCYCLE 10\n").startswith("t.ball:5: CYCLE after STOP")
-    assert "RESTART must be the first command" in err("RESTART\n")
+    assert err("STOP\nCYCLE 10\n").startswith("t.ball:5: CYCLE: comes after STOP")
+    assert "RESTART: must be the first command" in err("RESTART\n")
 
 
 @pytest.mark.parametrize("cmd", ["ISET\n1 2 3\n", "RSET\n1.0 3\n"])
@@ -186,5 +233,5 @@ def test_iset_rset_refused(cmd):
 
 
 def test_list_count_mismatch():
-    assert "expects NUMBER = 2 disc numbers, got 3" in err("HORI\n2 1 2 3\n")
+    assert "HORIZONTALLY: expects NUMBER = 2 disc numbers, got 3" in err("HORI\n2 1 2 3\n")
     assert "got 2 values" in err("VERT\n3 1\nCYCLE 5\n")

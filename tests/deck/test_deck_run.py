@@ -236,9 +236,9 @@ def test_incompatible_restart_refused(tmp_path, head_text, capsys):
 
 
 DECK_ERRORS = [
-    ("FORM\n4 5 1\n", "deck.ball:28: FORM expects NCOLS NROWS ITYPE RAD [X0 Y0], got 3 values"),
+    ("FORM\n4 5 1\n", "deck.ball:28: FORM: expects NCOLS NROWS ITYPE RAD [X0 Y0], got 3 values"),
     ("CYCEL 10\n", "deck.ball:28: unknown command 'CYCEL'; did you mean CYCLE?"),
-    ("CYCLE 10 20\n", "deck.ball:28: CYCLE expects N, got 2 values (too many)"),
+    ("CYCLE 10 20\n", "deck.ball:28: CYCLE: expects N, got 2 values (too many)"),
     ("CYCLE\nten\n", "deck.ball:29: CYCLE: N must be an integer, got 'ten'"),
     ("CREATE\n2 2 3\n", "deck.ball:28: CREATE: type 3 is not defined (defined types: 1, 2); a disc needs its "
      "radius: define it with RADIUS R 3"),
@@ -268,7 +268,7 @@ DECK_ERRORS = [
     ("DEFWALL\nA 1 1 0 1 1 0 0 0 2\n" * 2, "deck.ball:30: DEFWALL: a wall named 'A' already exists; use ALTWALL"),
     ("RADIUS 1 5\nCREATE 2 2 5\nCYCLE 1\n", "deck.ball:30: CYCLE: type 5 (used by a disc) has no density, "
      "normal_stiffness, shear_stiffness defined; define them with DENSITY RHO 5, NORMALSTIFFNESS K 5, SHEARSTIFFNESS K 5"),
-    ("ISET\n1 2 3\n", "deck.ball:28: ISET is refused"),
+    ("ISET\n1 2 3\n", "deck.ball:28: ISET: refused"),
     ("DUMP 5 2\n", "deck.ball:28: DUMP: needs 1 <= N1 <= N2 <= 18"),
     ("RADIUS -1 1\n", "deck.ball:28: RADIUS: R must be positive, got -1.0"),
     ("DEFWALL A 1 1 0 1 1 0 0 0 3\nCYCLE 1\n", "deck.ball:29: CYCLE: type 3 is not defined (defined types: 1, 2); "
@@ -292,7 +292,7 @@ def test_commands_before_start_cli(tmp_path, capsys):
     deck = tmp_path / "deck.ball"
     deck.write_text("* hello\nRADIUS\n1 1\n")
     assert main(["run", str(deck), "--out", str(tmp_path / "o"), "-q"]) == 2
-    assert "deck.ball:2: RADIUS before START" in capsys.readouterr().err
+    assert "deck.ball:2: RADIUS: comes before START" in capsys.readouterr().err
     assert main(["run", str(tmp_path / "missing.ball"), "-q"]) == 2
     assert "no such deck file" in capsys.readouterr().err
     deck.write_text(HEAD + "CYCLE 1\n")
@@ -302,13 +302,14 @@ def test_commands_before_start_cli(tmp_path, capsys):
 
 def test_outputs_consistent_after_runtime_error(tmp_path, head_text):
     out = tmp_path / "r"
-    with pytest.raises(DeckError, match="ALTWALL"):
-        run_deck(head_text + "RECORD 5\nGO 20 4000 4000 1 4 15 18\nALTWALL\nNONE 0 0 0 1\nCYCLE 10\n", out=out)
+    # a FORM whose discs would lie outside the working space: found when it runs
+    with pytest.raises(DeckError, match="FORM"):
+        run_deck(head_text + "RECORD 5\nGO 20 4000 4000 1 4 15 18\nFORM\n4 5 1 1.0 15 15\nCYCLE 10\n", out=out)
     rows = read_csv(out / "record.csv")
     assert [r["cycle"] for r in rows] == ["5", "10", "15", "20"]
     assert all(len(r) == 15 and None not in r.values() for r in rows)
     assert len(read_csv(out / "summary.csv")) == 1
-    assert "ERROR: <deck>:29: ALTWALL" in (out / "log.txt").read_text()
+    assert "ERROR: <deck>:29: FORM: disc centre" in (out / "log.txt").read_text()
     assert not (out / "restart.npz").exists()
 
 

@@ -36,17 +36,9 @@ class RunResult:
 
 
 def _looks_like_path(source) -> bool:
-    if isinstance(source, Path):
-        return True
-    s = str(source)
-    if "\n" in s:
-        return False
-    if s.lower().endswith((".ball", ".deck", ".txt", ".dat")):
-        return True
-    try:
-        return Path(s).is_file()
-    except (OSError, ValueError):  # a name too long, a NUL character: text, not a path
-        return False
+    from balldem.deck.runner import looks_like_path
+
+    return looks_like_path(source)
 
 
 def parse_deck(source) -> Deck:
@@ -57,32 +49,28 @@ def parse_deck(source) -> Deck:
 
 
 def run_deck(source, out=None, *, restart=None, threads=None, progress=None, echo=None,
-             handle_signals=True) -> RunResult:
+             handle_signals=True, overwrite=False) -> RunResult:
     """Run a BALL deck (a path, or the deck's text).
 
     out: the run's output folder (default ``<deck name>_run`` in the current
-    folder); restart: a restart file to continue from (the deck must begin with
-    RESTART); threads: force chunks of the model (see :class:`balldem.Model`);
+    folder), which must be new or empty unless the deck continues with RESTART the
+    run whose restart file is there (it appends to its files); overwrite: replace
+    an earlier run's files in ``out``; restart: a restart file to continue from
+    (the deck must begin with RESTART); threads: force chunks of the model (see :class:`balldem.Model`);
     progress: True/False/None (None: on a terminal only); echo: a callable that
     receives every log line (the CLI prints them).  SIGINT (Ctrl-C) and SIGTERM
     make the run write its restart file and return with status "interrupted"
     (only when called from the main thread).
-    Errors in the deck raise :class:`balldem.errors.DeckError` naming file and line.
+    Errors in the deck raise :class:`balldem.errors.DeckError` naming file and line;
+    the whole deck is checked, and the output folder and the first RESTART's file
+    too, before anything is written (:func:`balldem.deck.runner.prepare`).
     """
-    from balldem.deck.interpreter import Interpreter, Interrupted
-    from balldem.deck.outputs import RunFolder
+    from balldem.deck.interpreter import Interrupted
+    from balldem.deck.runner import prepare
 
-    deck = parse_deck(source)
-    first = deck.statements[0]
-    if restart is not None and first.name != "RESTART":
-        raise DeckError(f"{first.where}: the deck begins with {first.name}; --restart needs a deck that "
-                        "begins with RESTART")
-    if out is None:
-        stem = deck.path.stem if deck.path else "deck"
-        out = Path.cwd() / f"{stem}_run"
-    folder = RunFolder(out, append=first.name == "RESTART", echo=echo)
-    interp = Interpreter(folder, deck_dir=deck.path.parent if deck.path else None, threads=threads,
-                         progress=progress, restart_override=restart)
+    interp, folder, deck = prepare(source, out, restart=restart, overwrite=overwrite, threads=threads,
+                                   progress=progress, echo=echo)
+    out = folder.path
     folder.log(f"balldem {__version__}: run of {deck.file}")
     old = {}
     if handle_signals and threading.current_thread() is threading.main_thread():
@@ -108,7 +96,7 @@ def run_deck(source, out=None, *, restart=None, threads=None, progress=None, ech
                 interp.stop()
             status = "interrupted"
         except BallDemError as exc:
-            folder.log(f"ERROR: {exc}")
+            folder.error(f"ERROR: {exc}")
             if not isinstance(exc, DeckError):
                 raise DeckError(f"{deck.file}: {exc}") from None
             raise

@@ -67,17 +67,47 @@ def _call(method, *, attribute=False, report=None, **args):
     return Call(method, tuple(args.items()), attribute, report)
 
 
+#: the ranges a parameter may be restricted to (Param.check): the text in the
+#: reference, the test, and the reason of the message when the value is outside
+CHECKS = {
+    "positive": ("> 0", lambda v: v > 0, "must be positive"),
+    "nonnegative": ("≥ 0", lambda v: v >= 0, "must not be negative"),
+    "min0": ("≥ 0", lambda v: v >= 0, "must be at least 0"),
+    "min1": ("≥ 1", lambda v: v >= 1, "must be at least 1"),
+    "min2": ("≥ 2", lambda v: v >= 2, "must be at least 2"),
+    "flag": ("0 or 1", lambda v: v in (0, 1), "must be 0 or 1"),
+    "fraction": ("0 < F ≤ 1", lambda v: 0 < v <= 1,
+                 lambda v: "must be positive" if v <= 0 else "must not exceed 1 (a fraction of the critical step)"),
+}
+
+
 @dataclass(frozen=True)
 class Param:
+    """One parameter: its name, its kind (``int``, ``real``, ``name``, ``media``,
+    ``word``), its description, the words it may be (``choices``) and the range of
+    values allowed (``check``, a key of :data:`CHECKS`), which the parser checks
+    before anything runs."""
+
     name: str
     kind: str  # "int", "real", "name", "media", "word"
     doc: str = ""
     choices: tuple[str, ...] = ()
+    check: str = ""
 
     @property
     def type_word(self) -> str:
-        return {"int": "integer", "real": "real", "name": "name", "media": "integer or word",
+        word = {"int": "integer", "real": "real", "name": "name", "media": "integer or word",
                 "word": "word"}[self.kind]
+        return f"{word} {CHECKS[self.check][0]}" if self.check else word
+
+    def refusal(self, value) -> str | None:
+        """Why ``value`` is not allowed (``"must be positive, got -1.0"``), or None."""
+        if not self.check or value is None:
+            return None
+        _, ok, reason = CHECKS[self.check]
+        if ok(value):
+            return None
+        return f"{reason(value) if callable(reason) else reason}, got {value!r}"
 
 
 @dataclass(frozen=True)
@@ -96,6 +126,7 @@ class Command:
     extension: bool = False  # not in BALL: a balldem addition
     counts: tuple[int, ...] = ()  # allowed numbers of values, when not every count in between is
     call: Call | None = None  # the API call the command is, when it is one (python is then derived from it)
+    check: Callable | None = None  # check(values) -> why the values do not go together, or None
 
     def __post_init__(self):
         if self.call is not None:
@@ -133,18 +164,49 @@ class Command:
         return any(full.startswith(w) for full in self.words)
 
 
-def _p(name, kind, doc="", choices=()):
-    return Param(name, kind, doc, tuple(choices))
+def _p(name, kind, doc="", choices=(), check=""):
+    return Param(name, kind, doc, tuple(choices), check)
 
 
-ITYPE = _p("ITYPE", "int", "type number (any positive integer)")
+ITYPE = _p("ITYPE", "int", "type number (any positive integer)", check="min1")
+SPIN_ALL = 9999  # SPIN CONSTRAINED DISCS 9999: every disc
+
+
+def _box(v):
+    if not v["XU"] > v["XL"]:
+        return f"XU must be greater than the left edge of the box ({v['XL']!r}), got {v['XU']!r}"
+    if not v["YU"] > v["YL"]:
+        return f"YU must be greater than the bottom edge of the box ({v['YL']!r}), got {v['YU']!r}"
+    return None
+
+
+def _wall_length(v):
+    if v["H1"] + v["H2"] <= 0:
+        return (f"wall {str(v['NAME']).strip().upper()!r} has zero length (H1 = {v['H1']!r}, H2 = {v['H2']!r}); "
+                "H1 + H2 must be positive")
+    return None
+
+
+def _damping(v):
+    if v["LMIN"] > 0 and v["FMIN"] == 0 and (v["IM"] == 0 or v["IK"] == 0):
+        return "FMIN must be positive when damping is on (LMIN > 0 and IM or IK 0)"
+    return None
+
+
+def _window(v):
+    win = (v["XL"], v["XU"], v["YL"], v["YU"])
+    if win != (0.0, 0.0, 0.0, 0.0) and not (win[1] > win[0] and win[3] > win[2]):
+        return f"needs XL < XU and YL < YU (or all zero), got {' '.join(map(str, win))}"
+    return None
 
 COMMANDS: tuple[Command, ...] = (
     Command(
         "START", "begin a new run: the working space and the limits", "appendix B; 6.2",
-        (_p("W", "real", "width of the working space (x)"), _p("H", "real", "height of the working space (y)"),
-         _p("NBOX", "int", "number of grid boxes BALL would use (see below)"),
-         _p("NBALL", "int", "maximum number of discs"), _p("NWALL", "int", "maximum number of walls")),
+        (_p("W", "real", "width of the working space (x)", check="positive"),
+         _p("H", "real", "height of the working space (y)", check="positive"),
+         _p("NBOX", "int", "number of grid boxes BALL would use (see below)", check="min0"),
+         _p("NBALL", "int", "maximum number of discs", check="min0"),
+         _p("NWALL", "int", "maximum number of walls", check="min0")),
         form="start",
         doc="Must be the first command (or RESTART).  The line after the parameters is the heading "
             "of the run (any characters), echoed in the log and in plot titles.  NBALL and NWALL are "
@@ -161,11 +223,12 @@ COMMANDS: tuple[Command, ...] = (
         doc="Instead of START.  Loads the exact state written by STOP (or at the end or interruption "
             "of a run): the model and the deck's own settings (history and plot intervals, window, "
             "GO strain reference, platens, record interval).  The run continues bit-identically to "
-            "one that never stopped.  A relative FILE is taken relative to the deck; "
+            "one that never stopped.  FILE may follow on the same line or on the next one (one word "
+            "that is not a command); a relative FILE is taken relative to the deck; "
             "`balldem run DECK --restart FILE` overrides it.  Files of another format version are "
             "refused.  RESTART may also follow a STOP inside one deck: the run is reloaded from the "
             "restart file just written (like BALL's sequence of jobs).",
-        example="RESTART",
+        example="RESTART\nrun1/restart.npz",
         python="model = balldem.Model.load(path)"),
     Command(
         "STOP", "end the run and write the restart file", "appendix B; 7.3.7",
@@ -175,39 +238,39 @@ COMMANDS: tuple[Command, ...] = (
         example="STOP", python="model.save(out / 'restart.npz')"),
     Command(
         "RADIUS", "radius of a type", "appendix B",
-        (_p("R", "real", "radius (length)"), ITYPE),
+        (_p("R", "real", "radius (length)", check="positive"), ITYPE),
         doc="Discs of this type created later get this radius; existing discs of the type change too.",
         example="RADIUS\n1.0 1", call=_call("set_type", ITYPE="type", R="radius")),
     Command(
         "SHEARSTIFFNESS", "shear stiffness of a type", "appendix B; 6.3",
-        (_p("K", "real", "shear spring stiffness (force/length)"), ITYPE),
+        (_p("K", "real", "shear spring stiffness (force/length)", check="positive"), ITYPE),
         doc="Contact stiffness of a pair is the two bodies' stiffnesses in series.",
         example="SHEARSTIFFNESS\n1.5E6 1", call=_call("set_type", ITYPE="type", K="shear_stiffness")),
     Command(
         "NORMALSTIFFNESS", "normal stiffness of a type", "appendix B; 6.3",
-        (_p("K", "real", "normal spring stiffness (force/length)"), ITYPE),
+        (_p("K", "real", "normal spring stiffness (force/length)", check="positive"), ITYPE),
         doc="Contact stiffness of a pair is the two bodies' stiffnesses in series.",
         example="NORMALSTIFFNESS\n1.5E6 1", call=_call("set_type", ITYPE="type", K="normal_stiffness")),
     Command(
         "DENSITY", "density of a type", "appendix B",
-        (_p("RHO", "real", "mass per unit area (discs have unit thickness)"), ITYPE),
+        (_p("RHO", "real", "mass per unit area (discs have unit thickness)", check="positive"), ITYPE),
         example="DENSITY\n1000.0 1", call=_call("set_type", ITYPE="type", RHO="density")),
     Command(
         "FRICTION", "coefficient of friction of a type", "appendix B; 6.3",
-        (_p("U", "real", "Coulomb coefficient μ"), ITYPE), aliases=("FRICITION",),
+        (_p("U", "real", "Coulomb coefficient μ", check="nonnegative"), ITYPE), aliases=("FRICITION",),
         doc="The smaller coefficient of the two bodies in contact is used.  The thesis spells the "
             "word FRICITION once; both spellings are accepted.",
         example="FRICTION\n0.3 1", call=_call("set_type", ITYPE="type", U="friction")),
     Command(
         "COHESION", "cohesion of a type", "appendix B; 6.3",
-        (_p("C", "real", "shear strength of a contact (force)"), ITYPE),
+        (_p("C", "real", "shear strength of a contact (force)", check="nonnegative"), ITYPE),
         example="COHESION\n0.0 1", call=_call("set_type", ITYPE="type", C="cohesion")),
     Command(
         "DAMPING", "Rayleigh damping parameters", "appendix B; 8.1.1 (eq 8.1)",
-        (_p("LMIN", "real", "fraction of critical damping at FMIN"),
-         _p("FMIN", "real", "frequency of minimum damping (1/time)"),
-         _p("IM", "int", "1: mass-proportional (global) damping off"),
-         _p("IK", "int", "1: stiffness-proportional (contact) damping off")),
+        (_p("LMIN", "real", "fraction of critical damping at FMIN", check="nonnegative"),
+         _p("FMIN", "real", "frequency of minimum damping (1/time)", check="nonnegative"),
+         _p("IM", "int", "1: mass-proportional (global) damping off", check="flag"),
+         _p("IK", "int", "1: stiffness-proportional (contact) damping off", check="flag")), check=_damping,
         doc="[C] = α[M] + β[K]; IM = IK = 0 is full Rayleigh damping.  The thesis used 0.5 0.5 0 1 "
             "(global damping only).",
         example="DAMPING\n0.5 0.5 0 1",
@@ -215,14 +278,14 @@ COMMANDS: tuple[Command, ...] = (
                    report=lambda m, v, r: f"Rayleigh damping alpha = {m.damping.alpha:.6g}, beta = {m.damping.beta:.6g}")),
     Command(
         "CYCLE", "run calculation cycles", "appendix B; 6.3",
-        (_p("N", "int", "number of cycles"),),
+        (_p("N", "int", "number of cycles", check="min0"),),
         doc="N cycles under the current boundary conditions (including a boundary stress set by an "
             "earlier GO or PLATTEN).  A row is added to the total contacts file.  Long runs show "
             "progress on a terminal.",
         example="CYCLE\n1000", python="model.cycle(N)"),
     Command(
         "FRACTION", "time step as a fraction of the critical step", "appendix B",
-        (_p("F", "real", "fraction, 0 < F ≤ 1"),),
+        (_p("F", "real", "fraction of the critical time step", check="fraction"),),
         doc="Recommended 0.2–0.5 for loose packings, 0.1 (the default) for dense ones.",
         example="FRACTION\n0.1", call=_call("fraction", attribute=True, F="fraction")),
     Command(
@@ -243,11 +306,11 @@ COMMANDS: tuple[Command, ...] = (
     Command(
         "AUTO", "random generation of discs in a box", "appendix B",
         (_p("XL", "real", "box left"), _p("XU", "real", "box right"), _p("YL", "real", "box bottom"),
-         _p("YU", "real", "box top"), _p("N", "int", "number of discs wanted"),
-         _p("NTRY", "int", "number of random positions to try"),
+         _p("YU", "real", "box top"), _p("N", "int", "number of discs wanted", check="min0"),
+         _p("NTRY", "int", "number of random positions to try", check="min0"),
          _p("SEED", "real", "seed of the random number generator"),
-         _p("ITYPE", "int", "type of the discs (default 1; a balldem addition)")),
-        optional=1,
+         _p("ITYPE", "int", "type of the discs (default 1; a balldem addition)", check="min1")),
+        optional=1, check=_box,
         doc="Tries up to NTRY uniformly random centres in XL ≤ X ≤ XU, YL ≤ Y ≤ YU and keeps those "
             "that overlap no existing disc, until N are placed; the log says how many were placed.  "
             "The generator is NumPy's PCG64 seeded with SEED (an integral SEED is used as the "
@@ -257,8 +320,9 @@ COMMANDS: tuple[Command, ...] = (
                    ITYPE="type")),
     Command(
         "FORM", "a tight (hexagonal) packing of rows of discs", "appendix B; 7.3.1 (fig 7.1)",
-        (_p("NCOLS", "int", "discs in the long rows (≥ 2)"), _p("NROWS", "int", "number of rows"),
-         ITYPE, _p("RAD", "real", "disc radius"),
+        (_p("NCOLS", "int", "discs in the long rows", check="min2"),
+         _p("NROWS", "int", "number of rows", check="min1"),
+         ITYPE, _p("RAD", "real", "disc radius", check="positive"),
          _p("X0", "real", "left edge of the packing (default: centred)"),
          _p("Y0", "real", "bottom edge of the packing (default: centred)")),
         optional=2, counts=(4, 6),
@@ -273,13 +337,14 @@ COMMANDS: tuple[Command, ...] = (
         "DEFWALL", "define a wall", "appendix B; 6.2",
         (_p("NAME", "name", "wall name (up to 4 characters in BALL)"), _p("XC", "real", "centre x"),
          _p("YC", "real", "centre y"), _p("THETAC", "real", "angle of the wall (degrees)"),
-         _p("H1", "real", "extent behind the centre"), _p("H2", "real", "extent ahead of the centre"),
+         _p("H1", "real", "extent behind the centre", check="nonnegative"),
+         _p("H2", "real", "extent ahead of the centre", check="nonnegative"),
          _p("XV", "real", "velocity x (length/time)"), _p("YV", "real", "velocity y (length/time)"),
          _p("THETAV", "real", "rotational velocity (degrees/time)"), ITYPE),
         doc="A straight wall from the centre H1 back and H2 forward along (cos θ, sin θ), moving with "
             "the given velocities whatever the forces on it.  Its type gives the contact stiffness "
             "and friction.  Velocities are per unit time (not per cycle).",
-        example="DEFWALL\nBOTT 10.0 2.0 0.0 8.0 8.0 0.0 0.005 0.0 2",
+        example="DEFWALL\nBOTT 10.0 2.0 0.0 8.0 8.0 0.0 0.005 0.0 2", check=_wall_length,
         call=_call("define_wall", NAME="name", XC="xc", YC="yc", THETAC="angle_deg", H1="h1", H2="h2", XV="vx",
                    YV="vy", THETAV="spin_deg", ITYPE="type",
                    report=lambda m, v, r: f"wall {m.walls['name'][r]} defined")),
@@ -302,7 +367,7 @@ COMMANDS: tuple[Command, ...] = (
             example="RETURN", python="model.reset_cycles()"),
     Command(
         "HISTORY", "the history file: RESET erases it, REPEAT N sets its interval", "appendix B; 7.3.7",
-        (_p("ACTION", "word", "RESET or REPEAT", ("RESET", "REPEAT")), _p("N", "int", "interval in cycles (REPEAT)")),
+        (_p("ACTION", "word", "RESET or REPEAT", ("RESET", "REPEAT")), _p("N", "int", "interval in cycles (REPEAT)", check="min0")),
         form="history",
         doc="HISTORY RESET rewinds `history.csv` to its header.  HISTORY REPEAT N writes a row per "
             "wall (position, velocities, force and moment on it) every time the cycle counter is a "
@@ -321,7 +386,7 @@ COMMANDS: tuple[Command, ...] = (
         example="PRINT\nCONT 0 0 0 0", python="model.walls / model.discs / model.contacts, model.wall_contacts"),
     Command(
         "DUMP", "write the full state of discs N1 to N2", "appendix B",
-        (_p("N1", "int", "first disc"), _p("N2", "int", "last disc")),
+        (_p("N1", "int", "first disc", check="min1"), _p("N2", "int", "last disc", check="min1")),
         doc="BALL dumped words N1..N2 of its single dynamic array.  balldem has no such array, so "
             "DUMP writes the complete state of discs N1..N2 (every field of `model.discs`) to the log "
             "as a table and to `dump-<k>-c<cycle>.csv`.",
@@ -329,7 +394,7 @@ COMMANDS: tuple[Command, ...] = (
     Command(
         "PLOT", "pictures of the assembly every NCYCLES cycles", "appendix B; 7.3.5 (fig 7.5)",
         (_p("MEDIA", "media", "output format: 1 PNG, 2 PDF, 3 SVG (or the word); BALL's 35 and 16 give PNG"),
-         _p("NCYCLES", "int", "interval in cycles (0: this picture only)")),
+         _p("NCYCLES", "int", "interval in cycles (0: this picture only)", check="min0")),
         doc="Draws the assembly now and then whenever the cycle counter is a multiple of NCYCLES: the "
             "discs with their numbers, the walls, the working-space grid, the WINDOW in force and "
             "the cycle number in the title (fig 7.5), into `plots/`.",
@@ -337,6 +402,7 @@ COMMANDS: tuple[Command, ...] = (
     Command(
         "WINDOW", "the area drawn by PLOT", "appendix B",
         (_p("XL", "real", "left"), _p("XU", "real", "right"), _p("YL", "real", "bottom"), _p("YU", "real", "top")),
+        check=_window,
         doc="Initially the whole working space; XL = XU = YL = YU = 0 restores that.",
         example="WINDOW\n0 20 0 20"),
     Command("CHECK", "print kinetic energy and momentum sums", "appendix B",
@@ -356,10 +422,11 @@ COMMANDS: tuple[Command, ...] = (
     Command(
         "GO", "cycle under stress-controlled boundaries, recording stress ratio and strain",
         "appendix B; 7.3.3 (fig 7.3); 8.1",
-        (_p("NCYCLES", "int", "number of cycles"), _p("HSTRESS", "real", "horizontal stress σx on the horizontally constrained discs"),
+        (_p("NCYCLES", "int", "number of cycles", check="min0"),
+         _p("HSTRESS", "real", "horizontal stress σx on the horizontally constrained discs"),
          _p("VSTRESS", "real", "vertical stress σy on the vertically constrained discs"),
-         _p("N1", "int", "corner disc"), _p("N2", "int", "corner disc"), _p("N3", "int", "corner disc"),
-         _p("N4", "int", "corner disc")),
+         _p("N1", "int", "corner disc", check="min1"), _p("N2", "int", "corner disc", check="min1"),
+         _p("N3", "int", "corner disc", check="min1"), _p("N4", "int", "corner disc", check="min1")),
         title_words=("BACK", "OVER", "A", "SERIES", "OF", "COMMANDS"),
         doc="Sets the boundary stresses (compression positive) and runs NCYCLES cycles; before every "
             "cycle the forces on the constrained discs are recomputed from the current packing "
@@ -376,7 +443,7 @@ COMMANDS: tuple[Command, ...] = (
         python="model.set_boundary_stress(HSTRESS, VSTRESS); model.cycle(NCYCLES)"),
     Command(
         "HORIZONTALLY", "the discs carrying the horizontal boundary stress", "appendix B; 7.3.2",
-        (_p("NUMBER", "int", "how many discs follow"), _p("I1 … IN", "int", "disc numbers")),
+        (_p("NUMBER", "int", "how many discs follow", check="min0"), _p("I1 … IN", "int", "disc numbers", check="min1")),
         form="list", title_words=("CONSTRAINED", "DISCS"),
         doc="Written HORIZONTALLY CONSTRAINED DISCS.  'Constrained' means stress-controlled: the "
             "discs stay free and receive the force of HSTRESS (GO).  They must lie on the left and "
@@ -385,7 +452,7 @@ COMMANDS: tuple[Command, ...] = (
         python="model.constrain_horizontally([I1, …, IN])"),
     Command(
         "VERTICALLY", "the discs carrying the vertical boundary stress", "appendix B; 7.3.2",
-        (_p("NUMBER", "int", "how many discs follow"), _p("I1 … IN", "int", "disc numbers")),
+        (_p("NUMBER", "int", "how many discs follow", check="min0"), _p("I1 … IN", "int", "disc numbers", check="min1")),
         form="list", title_words=("CONSTRAINED", "DISCS"),
         doc="Written VERTICALLY CONSTRAINED DISCS; as HORIZONTALLY, for the top and bottom sides and "
             "VSTRESS.",
@@ -393,7 +460,8 @@ COMMANDS: tuple[Command, ...] = (
         python="model.constrain_vertically([I1, …, IN])"),
     Command(
         "SPIN", "discs held irrotational", "appendix B; 7.3.2",
-        (_p("NUMBER", "int", "how many discs follow; 9999: all discs"), _p("I1 … IN", "int", "disc numbers")),
+        (_p("NUMBER", "int", "how many discs follow; 9999: all discs", check="min0"),
+         _p("I1 … IN", "int", "disc numbers", check="min1")),
         form="list", title_words=("CONSTRAINED", "DISCS"),
         doc="Written SPIN CONSTRAINED DISCS.  NUMBER = 9999 (BALL: any value over 1000 … the thesis "
             "says 9999) holds every existing disc irrotational and needs no list.",
@@ -401,8 +469,9 @@ COMMANDS: tuple[Command, ...] = (
     Command(
         "PLATTEN", "plattens along the top and bottom of the packing", "appendix B; 7.3.2 (fig 7.2); 8.1",
         (_p("CONSTS", "real", "cell stress kept on the horizontally constrained discs"),
-         _p("I1", "int", "corner disc"), _p("I2", "int", "corner disc"), _p("I3", "int", "corner disc"),
-         _p("I4", "int", "corner disc"), _p("ITYPE", "int", "type of the plattens (default: the type of disc I1)")),
+         _p("I1", "int", "corner disc", check="min1"), _p("I2", "int", "corner disc", check="min1"),
+         _p("I3", "int", "corner disc", check="min1"), _p("I4", "int", "corner disc", check="min1"),
+         _p("ITYPE", "int", "type of the plattens (default: the type of disc I1)", check="min1")),
         optional=1, title_words=("PACKING", "AND", "AUTOMATIC", "DEFINITION"),
         doc="Defines two horizontal walls, BOT just under the lowest disc and TOP just over the highest "
             "(touching, no overlap, thesis 8.1), centred on the corner discs and twice the width of "
@@ -418,7 +487,7 @@ COMMANDS: tuple[Command, ...] = (
                "model.set_boundary_stress(CONSTS, 0)"),
     Command(
         "RECORD", "the full stress-ratio/strain record every N cycles", "7.3.3; 7.3.7 (channel 9)",
-        (_p("N", "int", "interval in cycles (0: off)"),),
+        (_p("N", "int", "interval in cycles (0: off)", check="min0"),),
         extension=True,
         doc="A balldem addition that switches on BALL's 'complete stress-ratio/strain record file': "
             "`record.csv` gets the row of `summary.csv` whenever the cycle counter is a multiple of "
@@ -430,17 +499,63 @@ COMMANDS: tuple[Command, ...] = (
 BY_NAME = {c.name: c for c in COMMANDS}
 
 
-def lookup(word: str) -> Command | None:
+def _property_commands():
+    """Type property -> the words that set it, from the table: radius -> "RADIUS R"."""
+    out = {}
     for c in COMMANDS:
+        if c.call is not None and c.call.method == "set_type":
+            for param, arg in c.call.args:
+                if arg != "type":
+                    out[arg] = f"{c.name} {param}"
+    return out
+
+
+PROPERTY_COMMANDS = _property_commands()
+
+
+def missing_properties(type_number, missing, used_by, defined_types) -> str | None:
+    """The deck's message for a type that lacks properties: which, what needs them and
+    the commands that define them (None when a property has no command)."""
+    if not missing or not all(p in PROPERTY_COMMANDS for p in missing):
+        return None
+    t = type_number
+    cmds = ", ".join(f"{PROPERTY_COMMANDS[p]} {t}" for p in missing)
+    pronoun = "it" if len(missing) == 1 else "them"
+    if t in defined_types:
+        return (f"type {t} (used by a {used_by}) has no {', '.join(missing)} defined; "
+                f"define {pronoun} with {cmds}")
+    return (f"type {t} is not defined (defined types: {', '.join(map(str, defined_types)) or 'none'}); "
+            f"a {used_by} needs its {', '.join(missing)}: define {pronoun} with {cmds}")
+
+
+_BY_KEY: dict[str, list[Command]] = {}
+for _c in COMMANDS:
+    _BY_KEY.setdefault(_c.key, []).append(_c)
+
+
+_LOOKED_UP: dict[str, Command | None] = {}  # words seen (a deck repeats its few words)
+
+
+def lookup(word: str) -> Command | None:
+    """The command that ``word`` names, or None (see :meth:`Command.matches`)."""
+    try:
+        return _LOOKED_UP[word]
+    except KeyError:
+        pass
+    found = None
+    for c in _BY_KEY.get(word[:4].upper(), ()):
         if c.matches(word):
-            return c
-    return None
+            found = c
+            break
+    if len(word) <= 20 and len(_LOOKED_UP) < 10_000:
+        _LOOKED_UP[word] = found
+    return found
 
 
 def suggest(word: str) -> str | None:
     import difflib
 
-    w = word.upper()
+    w = word[:20].upper()  # a long word cannot be a command; difflib on it would be slow
     candidates = {c.name: c.name for c in COMMANDS}
     candidates.update({c.key: c.name for c in COMMANDS})
     for alias_cmd in COMMANDS:

@@ -21,14 +21,17 @@ checked; the dimensions come from the boundary lists, as the boundary forces do.
 from __future__ import annotations
 
 import math
+import os
 import time
 from pathlib import Path
 
 import numpy as np
 
-from balldem.deck.commands import COMMANDS
-from balldem.deck.outputs import RunFolder, format_table
+from balldem.deck.commands import COMMANDS, PROPERTY_COMMANDS, missing_properties  # noqa: F401 (PROPERTY_COMMANDS: re-exported)
+from balldem.deck.outputs import RESTART_NAME, RunFolder, format_table, os_message
 from balldem.deck.writers import DeckOutputs, InterruptRequested
+from balldem.deck.check import (BYTES_PER_DISC, GO_NEEDS_BOUNDARY, PLATTEN_NEEDS_DISCS,  # noqa: F401
+                                 memory_refusal)
 from balldem.deck.parser import SPIN_ALL, Deck, Statement
 from balldem.errors import BallDemError, DeckError, InputError, RestartError
 
@@ -45,18 +48,6 @@ def _command_of(method):
     return None
 
 
-def _property_commands():
-    """Type property -> the words that set it, from the table: radius -> "RADIUS R"."""
-    out = {}
-    for c in COMMANDS:
-        if c.call is not None and c.call.method == "set_type":
-            for param, arg in c.call.args:
-                if arg != "type":
-                    out[arg] = f"{c.name} {param}"
-    return out
-
-
-PROPERTY_COMMANDS = _property_commands()
 
 
 def deck_message(exc: BallDemError, statement: Statement) -> str:
@@ -65,15 +56,10 @@ def deck_message(exc: BallDemError, statement: Statement) -> str:
     (:class:`balldem.errors.InputError`) and the command table."""
     if not isinstance(exc, InputError):
         return str(exc)
-    if exc.type_number is not None and exc.missing and all(p in PROPERTY_COMMANDS for p in exc.missing):
-        t = exc.type_number
-        cmds = ", ".join(f"{PROPERTY_COMMANDS[p]} {t}" for p in exc.missing)
-        pronoun = "it" if len(exc.missing) == 1 else "them"
-        if t in exc.defined_types:
-            return (f"type {t} (used by a {exc.used_by}) has no {', '.join(exc.missing)} defined; "
-                    f"define {pronoun} with {cmds}")
-        return (f"type {t} is not defined (defined types: {', '.join(map(str, exc.defined_types)) or 'none'}); "
-                f"a {exc.used_by} needs its {', '.join(exc.missing)}: define {pronoun} with {cmds}")
+    if exc.type_number is not None:
+        text = missing_properties(exc.type_number, exc.missing, exc.used_by, exc.defined_types)
+        if text is not None:
+            return text
     if exc.use is not None and exc.problem is not None:
         command = _command_of(exc.use)
         if command is not None:
@@ -145,12 +131,19 @@ class Interpreter:
         self.interrupt = None
         self.stopped = False
         self.restart_written = None
+        self.current = None  # the statement running
+        self.preloaded = None  # (path, model, state) of the first RESTART, read before the run
+        self.end = None  # where the deck ends: "file:line"
 
     # ------------------------------------------------------------------ running
-    def run(self, deck: Deck) -> str:
-        for k, st in enumerate(deck.statements):
+    def run(self, deck) -> str:
+        """Run the statements of ``deck`` (a :class:`Deck`, or a
+        :class:`balldem.deck.parser.DeckSource`, whose statements are read as they run)."""
+        stream = deck.stream(check=False) if hasattr(deck, "stream") else deck.statements
+        for k, st in enumerate(stream):
             if self.interrupt is not None:
                 raise Interrupted(self.interrupt)
+            self.current = st
             self.out.log(f"{st.where}  {st.echo()}")
             try:
                 self.execute(st, first=(k == 0))
@@ -158,9 +151,15 @@ class Interpreter:
                 raise
             except BallDemError as exc:
                 raise DeckError(f"{st.where}: {st.name}: {deck_message(exc, st)}") from None
+            except MemoryError:
+                raise DeckError(f"{st.where}: {st.name}: out of memory (the model has {self.model.n if self.model else 0} "
+                                "discs); use fewer discs") from None
+            except OSError as exc:
+                raise DeckError(f"{st.where}: {st.name}: {os_message(exc)}") from None
+            self.end = f"{st.line.file}:{st.last_line}"
         if not self.stopped:
             self.out.log("end of deck: stopping as STOP does")
-            self.stop()
+            self.stop(f"{self.end}: STOP (end of deck)" if self.end else None)
         return "stopped"
 
     def execute(self, st: Statement, first=False):
@@ -234,30 +233,64 @@ class Interpreter:
                                 f"{st.where}: {st.name}: {what} {d} does not exist; there are no discs yet")
 
     # ------------------------------------------------------------------ restart
-    def stop(self):
+    def stop(self, where=None):
+        """Write the restart file (STOP, the end of the deck, an interruption); ``where``
+        ("file:line: COMMAND") names the cause in an error (default: the statement running)."""
         from balldem.io.checkpoint import save_checkpoint
 
+        if where is None:
+            st = self.current
+            where = f"{st.where}: {st.name}" if st is not None else "STOP"
         path = self.out.restart_path
         try:
             save_checkpoint(self.model, path, extra={STATE_KEY: self.state.to_json()})
         except OSError as exc:
-            raise DeckError(f"cannot write the restart file {path} ({exc.strerror or exc}); "
+            raise DeckError(f"{where}: cannot write the restart file {path} ({exc.strerror or exc}); "
                             "the previous restart file is kept") from None
+        self.out.same_mode(path)
         self.restart_written = path
         self.stopped = True
         self.out.log(f"    restart file written: {path} (cycle {self.model.cycles}); continue with RESTART")
 
-    def load(self, path):
+    @staticmethod
+    def read(path):
+        """The model and deck settings of restart file ``path`` (None for a plain
+        checkpoint), or :class:`RestartError`."""
         from balldem.io.checkpoint import read_checkpoint
         from balldem.model.model import Model
 
         arrays, meta, extra = read_checkpoint(path)
         try:
             model = Model.from_state_dict((arrays, meta))
-        except (KeyError, ValueError, TypeError) as exc:
+        except (KeyError, ValueError, TypeError, IndexError, AttributeError) as exc:
             raise RestartError(f"{path}: damaged restart file ({exc})") from None
-        if isinstance(extra, dict) and STATE_KEY in extra:
-            self.state = RunState.from_json(extra[STATE_KEY])
+        state = RunState.from_json(extra[STATE_KEY]) if isinstance(extra, dict) and STATE_KEY in extra else None
+        return model, state
+
+    def preload(self, st, path):
+        """Read the first RESTART's file before the run touches its output folder; a
+        file that cannot be read stops the run here, with nothing written."""
+        try:
+            model, state = self.read(path)
+        except BallDemError as exc:
+            raise DeckError(f"{st.where}: {st.name}: {exc}") from None
+        except MemoryError:
+            raise DeckError(f"{st.where}: {st.name}: {path}: out of memory reading the restart file") from None
+        except OSError as exc:
+            raise DeckError(f"{st.where}: {st.name}: cannot read the restart file: {os_message(exc)}") from None
+        except Exception as exc:  # a damaged file that the reader does not name: no traceback for the user
+            raise DeckError(f"{st.where}: {st.name}: {path}: damaged restart file "
+                            f"({type(exc).__name__}: {exc})") from None
+        self.preloaded = (Path(path), model, state)
+
+    def load(self, path):
+        if self.preloaded is not None and Path(path) == self.preloaded[0]:
+            _, model, state = self.preloaded
+            self.preloaded = None
+        else:
+            model, state = self.read(path)
+        if state is not None:
+            self.state = state
         else:
             self.state = RunState()
             self.say("(a plain checkpoint: the deck settings start from their defaults)")
@@ -287,23 +320,26 @@ class Interpreter:
                  f"NBOX = {v['NBOX']} sets the plotted grid only (the neighbour grid is chosen automatically)")
         self.outputs.attach(self.model)
 
-    def do_restart(self, st, first):
+    def restart_file(self, st, first, out_path) -> Path:
+        """The file a RESTART statement loads: ``--restart`` for the first, else its
+        FILE (relative to the deck), else the restart file of the output folder."""
         name = st.values.get("FILE")
         if first and self.restart_override is not None:
-            path = Path(self.restart_override)
-        elif name:
+            return Path(self.restart_override)
+        if name:
             path = Path(name)
-            if not path.is_absolute():
-                path = self.deck_dir / path
-        else:
-            path = self.out.restart_path
+            return path if path.is_absolute() else self.deck_dir / path
+        return Path(out_path) / RESTART_NAME
+
+    def do_restart(self, st, first):
+        path = self.restart_file(st, first, self.out.path)
         self.load(path)
         self.stopped = False
         self.say(f"restarted from {path} at cycle {self.model.cycles} ({self.model.n} discs, "
                  f"{len(self.model.walls)} walls)")
 
     def do_stop(self, st):
-        self.stop()
+        self.stop(f"{st.where}: STOP")
 
     def do_cycle(self, st):
         n = st.values["N"]
@@ -343,6 +379,9 @@ class Interpreter:
         if limit is not None and self.model.n + count > limit:  # checked before any array is made
             raise DeckError(f"{st.where}: FORM: {v['NCOLS']} x {v['NROWS']} makes {count} discs, but the limit "
                             f"NBALL = {limit} allows {limit - self.model.n} more ({self.model.n} exist)")
+        too_many = memory_refusal(self.model.n + count)
+        if too_many:  # after a RESTART the deck check did not know how many discs there are
+            raise DeckError(f"{st.where}: FORM: {v['NCOLS']} x {v['NROWS']} makes {count} discs; {too_many}")
         if v["X0"] is None:
             x0, y0 = form_origin(self.model.width, self.model.height, v["NCOLS"], v["NROWS"], v["RAD"])
         else:
@@ -463,9 +502,7 @@ class Interpreter:
         m = self.model
         self.state.corners = corners
         if not m.boundary.has_box:
-            raise DeckError(f"{st.where}: GO: there is no stress-controlled boundary to load: GO needs "
-                            "HORIZONTALLY CONSTRAINED DISCS and VERTICALLY CONSTRAINED DISCS (or PLATTEN) first "
-                            "(thesis 7.3.2)")
+            raise DeckError(f"{st.where}: GO: {GO_NEEDS_BOUNDARY}")
         if m.cycles == 0 or self.state.reference is None:
             from balldem import measure
 
@@ -507,6 +544,8 @@ class Interpreter:
         corners = [v["I1"], v["I2"], v["I3"], v["I4"]]
         self.check_discs(st, corners, "corner disc")
         m = self.model
+        if not m.boundary.horizontal.size:
+            raise DeckError(f"{st.where}: PLATTEN: {PLATTEN_NEEDS_DISCS}")
         d = m.discs
         idx = np.asarray(corners) - 1
         itype = v["ITYPE"] if v["ITYPE"] is not None else int(d["type"][idx[0]])

@@ -5,24 +5,35 @@ Free format as BALL's modified reader: values are separated by blanks or commas;
 a line whose first non-blank character is ``*``, ``!`` or ``#`` is a comment.
 Numbers follow the Fortran convention: integers ``12``, ``-3``; reals ``1.5``,
 ``.5``, ``5.``, ``1.5E6``, ``1.5D6`` (the D exponent of double precision).
+Integers must fit a signed 64-bit integer.
+
+Lines are read one at a time (:func:`read_lines`), so a deck of any length is
+parsed in bounded memory; a line longer than :data:`MAX_LINE` characters is
+refused, and a UTF-8 byte-order mark at the start of a deck is skipped.
 """
 
 from __future__ import annotations
 
+import io
 import math
 import re
-from dataclasses import dataclass
+from typing import NamedTuple
+
+from balldem.errors import DeckError
 
 COMMENT_CHARS = ("*", "!", "#")
+MAX_LINE = 1_000_000  # characters in one line of a deck
+INT64_MAX = 2 ** 63 - 1
+SHOWN = 40  # characters of a value echoed in a message
+BOM = "\ufeff"
 
 _INT = re.compile(r"[+-]?\d+\Z")
 _REAL = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[EeDd][+-]?\d+)?\Z")
-_SPLIT = re.compile(r"[\s,]+")
 
 
-@dataclass(frozen=True)
-class Line:
-    """One physical line of a deck."""
+class Line(NamedTuple):
+    """One physical line of a deck (a named tuple: cheap to make, as a deck may have
+    millions)."""
 
     file: str
     number: int  # 1-based
@@ -41,18 +52,67 @@ class Line:
     def is_blank(self) -> bool:
         return not self.text.strip()
 
+    @property
+    def is_content(self) -> bool:
+        """Neither blank nor a comment."""
+        s = self.text.lstrip()
+        return bool(s) and s[0] not in COMMENT_CHARS
+
     def tokens(self) -> list[str]:
         return tokenize(self.text)
 
 
 def tokenize(text: str) -> list[str]:
     """Split a line into values at blanks and commas (empty fields are dropped)."""
-    return [t for t in _SPLIT.split(text.strip()) if t]
+    return text.replace(",", " ").split()
 
 
 def split_lines(text: str, file: str = "<deck>") -> list[Line]:
     # keep every physical line (numbering must match the user's editor)
-    return [Line(file, k + 1, raw.rstrip("\r\n")) for k, raw in enumerate(text.splitlines())]
+    return list(read_lines(text_lines(text), file))
+
+
+def text_lines(text: str):
+    """A deck's text as a file of lines: the line ends of a file read as text (\\n,
+    \\r\\n, \\r), so that a deck given as text numbers its lines as the same deck in a file."""
+    return io.StringIO(text, newline=None)
+
+
+def read_lines(source, file: str = "<deck>"):
+    """The lines of a deck, one :class:`Line` at a time, from a file opened as text
+    (or :func:`text_lines`), read with a limit so that one huge line is never read
+    whole, or from any iterable of lines.  A byte-order mark before the first line is dropped; a line longer
+    than :data:`MAX_LINE` characters raises :class:`DeckError` naming it."""
+    readline = getattr(source, "readline", None)
+    if readline is not None:
+        def chunks():
+            while True:
+                raw = readline(MAX_LINE + 2)
+                if not raw:
+                    return
+                yield raw
+        source = chunks()
+    number = 0
+    for raw in source:
+        number += 1
+        text = raw.rstrip("\r\n")
+        if number == 1 and text.startswith(BOM):
+            text = text[1:]
+        if len(text) > MAX_LINE:
+            raise DeckError(f"{file}:{number}: the line is longer than {MAX_LINE:,} characters "
+                            f"(it begins {text.strip()[:SHOWN]!r}...); a deck's values may be spread over "
+                            "several lines")
+        yield Line(file, number, text)
+
+
+def shown(value) -> str:
+    """A value as echoed in a message: its ``repr``, at most :data:`SHOWN` characters
+    of it (then an ellipsis and the length)."""
+    text = str(value)
+    if len(text) <= SHOWN:
+        return repr(text) if isinstance(value, str) else text
+    cut = text[:SHOWN]
+    return (repr(cut) if isinstance(value, str) else cut) + f"... ({len(text):,} characters)"
 
 
 def is_int(token: str) -> bool:
@@ -64,10 +124,17 @@ def is_number(token: str) -> bool:
 
 
 def parse_int(token: str) -> int:
-    """A Fortran integer; raises ValueError for anything else (also for ``4.0``)."""
+    """A Fortran integer; raises ValueError for anything else (also for ``4.0``),
+    OverflowError for one beyond a signed 64-bit integer."""
     if not _INT.match(token):
         raise ValueError(token)
-    return int(token)
+    digits = token.lstrip("+-").lstrip("0")
+    if len(digits) > 19:  # beyond any 64-bit integer (and int() of thousands of digits is slow)
+        raise OverflowError(token)
+    value = int(token)
+    if not -INT64_MAX - 1 <= value <= INT64_MAX:
+        raise OverflowError(token)
+    return value
 
 
 def parse_real(token: str) -> float:

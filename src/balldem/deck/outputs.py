@@ -16,6 +16,14 @@ file              BALL channel                      contents
 Channel 8 (wall force history) was an empty dummy file in BALL and is not written.
 Columns, units and definitions: ``docs/deck/outputs.md``.  Every CSV row is
 flushed when written, so the files are consistent whenever the run stops.
+
+One folder holds one run: :meth:`RunFolder.check` refuses a folder that is not
+empty (unless ``overwrite``, which removes the earlier run's files first), except
+for a run that continues, with RESTART, the run whose restart file the folder
+holds (it appends).  The check changes nothing; the folder is written only when
+:class:`RunFolder` is made, after the whole deck has been checked.  Temporary
+files of an interrupted restart write (``.restart.npz.*.tmp``) are removed when a
+run begins and ends.
 """
 
 from __future__ import annotations
@@ -24,9 +32,26 @@ import csv
 import io
 import json
 import math
+import os
+import stat
 from pathlib import Path
 
+from balldem.errors import DeckError
+
 RESTART_NAME = "restart.npz"
+TEMP_PATTERN = f".{RESTART_NAME}.*.tmp"  # balldem.atomic's temporary files of the restart file
+LOG_NAME = "log.txt"
+#: the files a run writes (removed by ``overwrite``), and the patterns of the numbered ones
+OUTPUT_NAMES = (LOG_NAME, "contacts.csv", "history.csv", "summary.csv", "record.csv", "summary.columns.json",
+                "record.columns.json", RESTART_NAME)
+OUTPUT_PATTERNS = ("dump-*.csv", "*.previous.csv")
+PLOT_PATTERNS = ("plot-*.png", "plot-*.pdf", "plot-*.svg")
+
+
+def os_message(exc: OSError) -> str:
+    """An OSError as a message naming the path: ``'R/log.txt: Is a directory'``."""
+    text = exc.strerror or str(exc)
+    return f"{exc.filename}: {text}" if exc.filename else text
 
 CONTACT_COLUMNS = ("cycle", "time", "source", "disc_contacts", "wall_contacts", "total_contacts")
 HISTORY_COLUMNS = ("cycle", "time", "wall", "xc", "yc", "angle_deg", "vx", "vy", "spin_deg", "type",
@@ -100,26 +125,114 @@ def format_table(columns, rows, floatfmt="{:.6g}") -> str:
     return out.getvalue()
 
 
+def _is_temp(name: str) -> bool:
+    return name.startswith(f".{RESTART_NAME}.") and name.endswith(".tmp")
+
+
+def _earlier_outputs(path: Path):
+    """The files of an earlier run in folder ``path`` (what ``overwrite`` removes)."""
+    found = [path / n for n in OUTPUT_NAMES if os.path.lexists(path / n)]
+    for pattern in OUTPUT_PATTERNS:
+        found += sorted(path.glob(pattern))
+    plots = path / "plots"
+    if plots.is_dir():
+        for pattern in PLOT_PATTERNS:
+            found += sorted(plots.glob(pattern))
+    return found
+
+
 class RunFolder:
-    """The files of one run; ``append`` continues the files of an earlier run (RESTART)."""
+    """The files of one run; ``append`` continues the files of an earlier run (RESTART);
+    ``overwrite`` removes an earlier run's files first (see :meth:`check`)."""
 
-    def __init__(self, path, append=False, echo=None):
+    def __init__(self, path, append=False, echo=None, overwrite=False):
         self.path = Path(path)
-        try:
-            self.path.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            from balldem.errors import DeckError
-
-            raise DeckError(f"{self.path}: cannot create the output folder ({exc.strerror or exc})") from None
+        self.check(self.path, append, overwrite)
         self.echo = echo
-        self._log = open(self.path / "log.txt", "a" if append else "w", encoding="utf-8")
-        self.contacts = CsvTable(self.path / "contacts.csv", CONTACT_COLUMNS, append)
-        self.history = CsvTable(self.path / "history.csv", HISTORY_COLUMNS, append)
-        self.summary = CsvTable(self.path / "summary.csv", SUMMARY_COLUMNS, append)
-        self._write_definitions("summary", SUMMARY_COLUMNS)
+        self._log = None
+        self._tables = []
         self._record = None
         self._append = append
         self.plots = self.path / "plots"
+        try:
+            self.path.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise DeckError(f"{self.path}: cannot create the output folder ({exc.strerror or exc})") from None
+        self.remove_temporary()
+        try:
+            if overwrite and not append:
+                for f in _earlier_outputs(self.path):
+                    f.unlink()
+                if self.plots.is_dir() and not any(self.plots.iterdir()):
+                    self.plots.rmdir()
+            self._log = open(self.path / LOG_NAME, "a" if append else "w", encoding="utf-8")
+            self.contacts = self._table("contacts.csv", CONTACT_COLUMNS)
+            self.history = self._table("history.csv", HISTORY_COLUMNS)
+            self.summary = self._table("summary.csv", SUMMARY_COLUMNS)
+            self._write_definitions("summary", SUMMARY_COLUMNS)
+        except OSError as exc:
+            self.close()
+            raise DeckError(f"{os_message(exc)}: the run cannot write its output folder") from None
+
+    @staticmethod
+    def check(path, append=False, overwrite=False):
+        """Refuse, changing nothing, an output folder that this run cannot use: one
+        that cannot be made or written, whose outputs are folders, or that holds
+        files while the run neither continues the run there (``append``) nor may
+        replace it (``overwrite``).  Raises :class:`DeckError` naming the path."""
+        path = Path(path)
+        if os.path.lexists(path) and not path.is_dir():
+            raise DeckError(f"{path}: the output folder is a file, not a folder")
+        if not path.exists():
+            parent = path.parent
+            while not parent.exists() and parent != parent.parent:
+                parent = parent.parent
+            if not parent.is_dir():
+                raise DeckError(f"{path}: cannot create the output folder: {parent} is a file, not a folder")
+            if not os.access(parent, os.W_OK | os.X_OK):
+                raise DeckError(f"{path}: cannot create the output folder: {parent} is not writable "
+                                "(permission denied)")
+            return
+        if not os.access(path, os.W_OK | os.X_OK):
+            raise DeckError(f"{path}: the output folder is not writable (permission denied)")
+        for name in OUTPUT_NAMES:
+            f = path / name
+            if f.is_dir():
+                raise DeckError(f"{f}: is a folder; the run writes its {name} there: remove it or give another --out")
+        if append:
+            return
+        entries = sorted(e.name for e in os.scandir(path) if not _is_temp(e.name))
+        if entries and not overwrite:
+            names = ", ".join(entries[:5]) + (f" and {len(entries) - 5} more" if len(entries) > 5 else "")
+            raise DeckError(f"{path}: the output folder is not empty (it holds {names}); it may hold another run, "
+                            "whose outputs this run would mix with or destroy: give a new folder (--out), or "
+                            "--overwrite (run_deck(..., overwrite=True)) to replace the earlier run's files")
+
+    def _table(self, name, columns):
+        t = CsvTable(self.path / name, columns, self._append)
+        self._tables.append(t)
+        return t
+
+    def remove_temporary(self):
+        """Remove temporary restart files left by an interrupted or killed write."""
+        try:
+            for e in os.scandir(self.path):
+                if _is_temp(e.name) and e.is_file(follow_symlinks=False):
+                    try:
+                        os.unlink(e.path)
+                    except FileNotFoundError:
+                        pass
+        except OSError:  # pragma: no cover - the folder is gone or unreadable: nothing to clean
+            pass
+
+    def same_mode(self, path):
+        """Give ``path`` the permissions of the log (the mode files get under the
+        umask: the restart file's temporary file was created private)."""
+        try:
+            mode = stat.S_IMODE(os.stat(self.path / LOG_NAME).st_mode)
+            os.chmod(path, mode)
+        except OSError:  # pragma: no cover - permissions we cannot change are not an error of the run
+            pass
 
     @property
     def restart_path(self) -> Path:
@@ -128,7 +241,7 @@ class RunFolder:
     @property
     def record(self) -> CsvTable:
         if self._record is None:  # only created when asked for (RECORD)
-            self._record = CsvTable(self.path / "record.csv", RECORD_COLUMNS, self._append)
+            self._record = self._table("record.csv", RECORD_COLUMNS)
             self._write_definitions("record", RECORD_COLUMNS)
         return self._record
 
@@ -154,9 +267,20 @@ class RunFolder:
                 self.echo(line)
         self._log.flush()
 
+    def error(self, text):
+        """Log an error line; a log that cannot be written does not hide the error."""
+        try:
+            self.log(text)
+        except (OSError, ValueError):
+            if self.echo is not None:
+                self.echo(text)
+
     def close(self):
-        for t in (self.contacts, self.history, self.summary, self._record):
-            if t is not None:
-                t.close()
-        if not self._log.closed:
-            self._log.close()
+        """Close the files (every row is flushed already) and remove temporary files."""
+        for f in [*self._tables, self._log]:
+            if f is not None:
+                try:
+                    f.close()
+                except OSError:  # pragma: no cover - nothing is buffered
+                    pass
+        self.remove_temporary()
