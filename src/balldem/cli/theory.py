@@ -2,8 +2,9 @@
 
 * ``balldem theory figures --out DIR [--only N ...]`` draws the thesis figures that
   balldem.theory reproduces (PNG and SVG, titled with the thesis number and caption).
-* ``balldem theory strength --packing P --loading L --mu MU [--dprime D]`` prints the
-  yield stress ratio of a regular packing and the equations used.
+* ``balldem theory strength --packing P --loading L --mu MU [--dprime D] [--digits N]``
+  prints the yield stress ratio of a regular packing (to N significant figures,
+  default 6; ``--digits full``: every digit of the double) and the equations used.
 
 Argument values are checked here and rejected with :class:`InputError` (one line on
 stderr, exit status 2), never with a traceback.
@@ -50,6 +51,9 @@ def register(subparsers) -> None:
         "--dprime", metavar="D",
         help="packing factor D' = l²/n²: bct (2/3..2, 4.27); hex-discs (1/3..3, default 3 = close packing)",
     )
+    strength.add_argument("--digits", metavar="N", default="6",
+                          help="significant figures of the ratio, 1 to 17 (default 6), or 'full': the double "
+                               "exactly as stored (Python repr, which reads back to the same number)")
     strength.set_defaults(func=run_strength)
 
 
@@ -133,7 +137,27 @@ def hex_discs_strength(loading: str | None, mu: float, dprime: float | None):
     return float(ratio), equations, where
 
 
+def _digits(text) -> int | None:
+    """Significant figures from ``--digits`` (None: full)."""
+    if text is None:
+        return 6
+    if str(text).strip().lower() == "full":
+        return None
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if not 1 <= n <= 17:
+        raise InputError(f"--digits must be an integer from 1 to 17 or 'full', got {text!r}")
+    return n
+
+
+def _ratio_text(ratio: float, digits: int | None) -> str:
+    return repr(ratio) if digits is None else f"{ratio:.{digits}g}"
+
+
 def run_strength(args) -> int:
+    digits = _digits(getattr(args, "digits", None))
     packing = _choice("packing", args.packing, PACKINGS)
     loading = _choice("loading", args.loading, LOADINGS)
     mu = _number("mu", args.mu)
@@ -179,7 +203,7 @@ def run_strength(args) -> int:
     if math.isinf(ratio):
         print(f"yield stress ratio {label}: infinite (friction locks the packing: no slip mechanism)")
     else:
-        print(f"yield stress ratio {label}: {ratio:.6g}")
+        print(f"yield stress ratio {label}: {_ratio_text(ratio, digits)}")
     print("equations:")
     for eq in equations:
         text = str(eq)
