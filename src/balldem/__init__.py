@@ -17,4 +17,8 @@ def __getattr__(name):
         from balldem.deck import run_deck
 
         return run_deck
+    if name == "sweep":
+        from balldem.experiments.sweep import sweep
+
+        return sweep
     raise AttributeError(f"module 'balldem' has no attribute {name!r}")

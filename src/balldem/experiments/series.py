@@ -19,6 +19,10 @@
   as ``out/tests/<id>/failed.json`` with the error and traceback; the others go on, and
   a repeated command tries it again.
 * ``out/series.json`` records the last run: statuses, wall-clock time, workers.
+
+:func:`run_tasks` is the engine: it runs tasks on a LocalCluster, an existing
+cluster or in this process.  :func:`balldem.sweep <balldem.experiments.sweep.sweep>`
+(a user's own experiment over a grid of parameters) runs on it too.
 """
 
 from __future__ import annotations
@@ -254,8 +258,9 @@ def cost(test):
     return test.parameters.discs * test.parameters.expected_cycles()
 
 
-def default_workers(n_tests):
-    return max(1, min(n_tests, os.cpu_count() or 1))
+def default_workers(n_tasks):
+    """One worker per core, at most one per task (and at least one)."""
+    return max(1, min(n_tasks, os.cpu_count() or 1))
 
 
 def run_series(tests, out, *, scheduler=None, workers=None, local=False, log=print, extras=False):
@@ -279,15 +284,22 @@ def run_series(tests, out, *, scheduler=None, workers=None, local=False, log=pri
         else:
             todo.append(t)
     todo.sort(key=cost, reverse=True)
-    info = {"scheduler": None, "workers": 0, "mode": "none"}
-    if todo and local:
-        info = {"scheduler": None, "workers": 1, "mode": "in-process"}
-        for k, t in enumerate(todo, 1):
-            s = run_test(t, out, extras=extras)
-            status[t.id] = s
-            log(f"  [{k}/{len(todo)}] {t.id}: {s['status']} ({s['seconds']:.1f} s){' ' + s['error'] if s['status'] == 'failed' else ''}")
-    elif todo:
-        status.update(_run_dask(todo, out, scheduler, workers, log, info, extras))
+
+    def started(info):
+        if info["mode"] != "in-process":
+            log(f"  running {len(todo)} test(s) on {info['workers']} Dask worker(s) ({info['mode']})")
+
+    def finished(t, s, k, n):
+        status[t.id] = s
+        extra = f" {s['error']}" if s["status"] == "failed" else ""
+        log(f"  [{k}/{n}] {t.id}: {s['status']} ({s.get('seconds', 0):.1f} s){extra}")
+
+    def lost(t, exc, trace):  # the task could not run, or its worker died
+        return record_failure(out, t, f"{type(exc).__name__}: {exc}", trace)
+
+    _, info = run_tasks(run_test, todo, args=(str(out),), kwargs={"extras": extras}, scheduler=scheduler,
+                        workers=workers, local=local, key=lambda t: f"balldem-{t.id}-{t.key()}",
+                        on_start=started, on_done=finished, on_error=lost)
     wall = time.perf_counter() - t0
     series = {"wall_s": round(wall, 2), **info, "finished": time.strftime("%Y-%m-%d %H:%M:%S"),
               "cpu_count": os.cpu_count(), "host": platform.node(),
@@ -296,48 +308,154 @@ def run_series(tests, out, *, scheduler=None, workers=None, local=False, log=pri
     return series
 
 
-def _run_dask(todo, out, scheduler, workers, log, info, extras):
-    try:
-        from dask.distributed import Client, LocalCluster, as_completed
-    except ImportError as exc:  # pragma: no cover - dask is a dependency
-        raise InputError(f"the series needs dask[distributed] ({exc}); install it or use local=True") from None
-    import logging
+# ---------------------------------------------------------------------- the engine (the series and balldem.sweep)
+def run_tasks(fn, tasks, *, args=(), kwargs=None, scheduler=None, workers=None, local=False, key=None,
+              on_start=None, on_done=None, on_error=None, connect_timeout=20, argument="--scheduler"):
+    """Call ``fn(task, *args, **kwargs)`` for every task: the one engine of
+    :func:`run_series` and :func:`balldem.sweep <balldem.experiments.sweep.sweep>`.
 
-    cluster = None
-    if scheduler:
-        try:
-            client = Client(scheduler, timeout="20s")
-        except (OSError, TimeoutError, ValueError) as exc:
-            raise InputError(f"--scheduler: cannot connect to {scheduler!r} ({exc})") from None
-        info.update(scheduler=scheduler, workers=len(client.scheduler_info().get("workers", {})),
-                    mode="existing cluster")
-    else:
-        n = workers or default_workers(len(todo))
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                               silence_logs=logging.ERROR)
-        client = Client(cluster)
-        info.update(scheduler="local", workers=n, mode="dask LocalCluster")
-    log(f"  running {len(todo)} test(s) on {info['workers']} Dask worker(s) ({info['mode']})")
-    status = {}
-    try:
-        futures = {client.submit(run_test, t, str(out), extras=extras, key=f"balldem-{t.id}-{t.key()}",
-                                 pure=False, retries=0): t for t in todo}
-        done = 0
-        for fut in as_completed(futures):
-            t = futures[fut]
-            done += 1
+    Parameters
+    ----------
+    fn : callable
+        Run once per task; on a Dask worker it must be picklable (a module-level
+        function of an installed module is pickled by name; Dask falls back on
+        cloudpickle for the rest).
+    tasks : list
+        The tasks, each passed as the first argument of ``fn``.
+    args, kwargs : tuple, dict
+        Further arguments of every call.
+    scheduler : str, distributed.Client, cluster or None
+        Where the tasks run.  None: a ``dask.distributed`` ``LocalCluster`` made for
+        the call, with one single-threaded worker process per core and at most one
+        per task (``workers`` sets how many), closed at the end.  A scheduler
+        address (``tcp://host:8786``) or a cluster object (its
+        ``scheduler_address``): that cluster's workers, through a client closed at
+        the end.  A ``Client``: used as it is, and left open.
+    workers : int or None
+        The number of worker processes of the LocalCluster (ignored otherwise).
+    local : bool
+        Run the tasks one after another in this process, without Dask.
+    key : callable or None
+        ``key(task)``: the Dask key of a task's future.
+    on_start : callable or None
+        ``on_start(info)`` once the workers are known (``info`` as returned).
+    on_done : callable or None
+        ``on_done(task, result, k, n)`` as each task finishes (in the order they
+        finish: ``k`` of ``n``).
+    on_error : callable or None
+        ``on_error(task, exc, traceback_text)`` when ``fn`` raised, its worker died
+        or the task could not be sent: its return value becomes the task's result.
+        None: the error is raised (after the cluster is closed).
+    connect_timeout : float
+        Seconds to wait for a scheduler given by its address.
+    argument : str
+        How an error message names ``scheduler`` (``--scheduler`` on the command line).
+
+    Returns
+    -------
+    results : list
+        The result of every task, in the order of ``tasks``.
+    info : dict
+        ``mode`` (``"in-process"``, ``"dask LocalCluster"``, ``"existing cluster"``,
+        or ``"none"`` when there was no task), ``scheduler`` (None, ``"local"`` or
+        the address) and ``workers`` (their number when the tasks started).
+
+    Raises
+    ------
+    balldem.errors.InputError
+        The scheduler cannot be reached, or ``scheduler`` is not one of the above.
+    """
+    kwargs = kwargs or {}
+    tasks = list(tasks)
+    results = [None] * len(tasks)
+    if not tasks:
+        return results, {"scheduler": None, "workers": 0, "mode": "none"}
+    if local:
+        info = {"scheduler": None, "workers": 1, "mode": "in-process"}
+        if on_start:
+            on_start(info)
+        for k, t in enumerate(tasks):
             try:
-                s = fut.result()
-            except Exception as exc:  # noqa: BLE001 - a worker died or the task could not run
-                s = record_failure(out, t, f"{type(exc).__name__}: {exc}", traceback.format_exc())
-            status[t.id] = s
-            extra = f" {s['error']}" if s["status"] == "failed" else ""
-            log(f"  [{done}/{len(todo)}] {t.id}: {s['status']} ({s.get('seconds', 0):.1f} s){extra}")
+                r = fn(t, *args, **kwargs)
+            except Exception as exc:  # noqa: BLE001 - handed to on_error, or raised
+                if on_error is None:
+                    raise
+                r = on_error(t, exc, traceback.format_exc())
+            results[k] = r
+            if on_done:
+                on_done(t, r, k + 1, len(tasks))
+        return results, info
+
+    client, cluster, own_client, info = _dask_client(scheduler, workers, len(tasks), connect_timeout, argument)
+    try:
+        if on_start:
+            on_start(info)
+        futures = {}
+        for i, t in enumerate(tasks):
+            futures[client.submit(fn, t, *args, **kwargs, key=key(t) if key else None, pure=False,
+                                  retries=0)] = i
+        from dask.distributed import as_completed
+
+        for k, fut in enumerate(as_completed(futures), 1):
+            i = futures[fut]
+            try:
+                r = fut.result()
+            except Exception as exc:  # noqa: BLE001 - fn raised, a worker died or the task could not run
+                if on_error is None:
+                    raise
+                r = on_error(tasks[i], exc, traceback.format_exc())
+            results[i] = r
+            if on_done:
+                on_done(tasks[i], r, k, len(tasks))
     finally:
-        client.close()
+        if own_client:
+            client.close()
         if cluster is not None:
             cluster.close()
-    return status
+    return results, info
+
+
+def _dask_client(scheduler, workers, n_tasks, connect_timeout, argument):
+    """(client, cluster made here or None, whether to close the client, info)."""
+    try:
+        from dask.distributed import Client, LocalCluster
+    except ImportError as exc:  # pragma: no cover - dask is a dependency
+        raise InputError(f"running on Dask needs dask[distributed] ({exc}); install it or run locally") from None
+    if scheduler is None:
+        import logging
+
+        n = min(workers, n_tasks) if workers else default_workers(n_tasks)
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                               silence_logs=logging.ERROR)
+        try:
+            client = Client(cluster)
+        except BaseException:
+            cluster.close()
+            raise
+        return client, cluster, True, {"scheduler": "local", "workers": n, "mode": "dask LocalCluster"}
+    if isinstance(scheduler, Client):
+        client, own = scheduler, False
+        address = getattr(scheduler.scheduler, "address", None) or str(scheduler)
+    else:
+        address = getattr(scheduler, "scheduler_address", scheduler)  # a cluster object, or its address
+        if not isinstance(address, str) or not address.strip():
+            raise InputError(f"{argument} must be a Dask scheduler address (tcp://host:8786), a Client or a "
+                             f"cluster, got {scheduler!r}")
+        failure = None
+        try:
+            client = Client(address, timeout=f"{connect_timeout}s")
+        except (OSError, TimeoutError, ValueError) as exc:
+            failure = str(exc)
+        if failure is not None:
+            # raised outside the except block, so the error holds no traceback of the half-made
+            # Client; collected now, not at random later (its __del__ can deadlock the next Client)
+            import gc
+
+            gc.collect()
+            raise InputError(f"{argument}: cannot connect to {address!r} ({failure})")
+        own = True
+    n = len(client.scheduler_info().get("workers", {}))
+    return client, None, own, {"scheduler": address, "workers": n, "mode": "existing cluster"}
 
 
 def parameters_table(test):
