@@ -239,3 +239,35 @@ def test_disc_area_in_a_rectangle_against_quadrature():
     # and the lens of two circles: equal radii one radius apart
     circle = Region(x=0.0, y=0.0, radius=1.0)
     assert circle.disc_area_inside(1.0, 0.0, 1.0) == pytest.approx(2 * math.pi / 3 - math.sqrt(3) / 2, rel=1e-14)
+
+
+def test_stress_ratios_of_an_affinely_strained_lattice():
+    """On a uniformly strained lattice every route gives 8.21's σ1/σ2: the contact
+    ratio over all discs and over the interior ones (issue 10's stress ratios)."""
+    from balldem import Model
+    from balldem.measure import ratios
+    from balldem.model.packing import boundary_discs
+    from balldem.theory import hexagonal_discs as hexa
+    from tests.validation.hexagonal import K
+
+    m = Model(100, 100, threads=1)
+    m.set_type(1, radius=1.0, density=1.0, normal_stiffness=K, shear_stiffness=K, friction=0.0)
+    nums = m.form_packing(15, 15, 1, x0=20, y0=20)
+    sides, top_bottom, _ = boundary_discs(m, nums)
+    m.constrain_horizontally(sides)  # the lists define the sample's sides; no stress applied
+    m.constrain_vertically(top_bottom)
+    eps_y, eps_x = 2e-4, 5e-5
+    d = m.discs
+    xc, yc = d["x"].mean(), d["y"].mean()
+    m.state.discs.x[:] = xc + (d["x"] - xc) * (1 - eps_x)
+    m.state.discs.y[:] = yc + (d["y"] - yc) * (1 - eps_y)
+    m.fix(np.arange(1, m.n + 1), x=True, y=True, spin=True)
+    m.cycle(1)
+    s1, s2 = hexa.elastic_stresses(eps_y, eps_x, K)
+    inner = ratios.interior_discs(m)
+    assert 50 < inner.sum() < m.n - 50
+    assert ratios.stress_ratio_interior(m) == pytest.approx(s1 / s2, rel=1e-3)
+    # the whole sample: its boundary rows have fewer contacts of some orientations
+    assert ratios.stress_ratio_contacts(m) == pytest.approx(s1 / s2, rel=0.02)  # measured 1.4 % low
+    with pytest.raises(InputError, match="applied cell stress"):
+        ratios.stress_ratio_applied(m)

@@ -5,6 +5,8 @@
   :func:`platen_force`, :func:`platen_stress` (width conventions);
 * strain: :func:`strains_from` (engineering or natural);
 * record: :func:`sample_row` and :data:`COLUMNS`, the biaxial record;
+* stress ratios: :func:`stress_ratio_applied`, :func:`stress_ratio_contacts`,
+  :func:`stress_ratio_interior` (:mod:`balldem.measure.ratios`);
 * contacts: :func:`contact_count`, :func:`coordination_number`, :func:`sliding_fraction`;
 * fabric: :func:`fabric_tensor`;
 * motion and energy: :func:`kinetic_energy`, :func:`momentum`, :func:`strain_energy`,
@@ -19,6 +21,9 @@ from balldem.measure.contacts import contact_count, coordination_number, pair_ga
 from balldem.measure.energy import energy_balance, start_energy_tracking, strain_energy  # noqa: F401
 from balldem.measure.fabric import Fabric, fabric_tensor  # noqa: F401
 from balldem.measure.motion import kinetic_energy, momentum  # noqa: F401
+from balldem.measure.ratios import (  # noqa: F401
+    interior_discs, stress_ratio_applied, stress_ratio_contacts, stress_ratio_interior,
+)
 from balldem.measure.record import COLUMNS, Conventions, sample_dimensions, sample_row  # noqa: F401
 from balldem.measure.strain import strains_from  # noqa: F401
 from balldem.measure.region import Region, porosity, region_coordination  # noqa: F401
