@@ -85,23 +85,18 @@ def read_lines(source, file: str = "<deck>"):
     than :data:`MAX_LINE` characters raises :class:`DeckError` naming it."""
     readline = getattr(source, "readline", None)
     if readline is not None:
-        def chunks():
-            while True:
-                raw = readline(MAX_LINE + 2)
-                if not raw:
-                    return
-                yield raw
-        source = chunks()
+        limit = MAX_LINE + 2
+        source = iter(lambda: readline(limit), "")
     number = 0
     for raw in source:
         number += 1
         text = raw.rstrip("\r\n")
-        if number == 1 and text.startswith(BOM):
-            text = text[1:]
         if len(text) > MAX_LINE:
             raise DeckError(f"{file}:{number}: the line is longer than {MAX_LINE:,} characters "
                             f"(it begins {text.strip()[:SHOWN]!r}...); a deck's values may be spread over "
                             "several lines")
+        if number == 1 and text.startswith(BOM):
+            text = text[1:]
         yield Line(file, number, text)
 
 
