@@ -73,6 +73,17 @@ def test_unreadable_restart_file_writes_nothing(tmp_path):
     assert not (tmp_path / "out").exists()
 
 
+def test_damaged_restart_file_after_stop_is_a_deck_error(tmp_path):
+    # a RESTART after STOP reads its file when it runs: a damaged one stops the run there
+    (tmp_path / "empty.npz").write_bytes(b"")
+    deck = tmp_path / "d.ball"
+    deck.write_text(HEAD + "CYCLE 5\nSTOP\nRESTART empty.npz\nCYCLE 5\n")
+    out = tmp_path / "out"
+    with pytest.raises(DeckError, match=r"d.ball:29: RESTART: .*empty.npz"):
+        run_deck(deck, out=out)
+    assert "ERROR: " in (out / "log.txt").read_text() and Model.load(out / "restart.npz").cycles == 5
+
+
 def test_stale_temporary_files_are_removed_at_start(tmp_path):
     out = tmp_path / "R"
     out.mkdir()

@@ -283,12 +283,13 @@ class Interpreter:
                             f"({type(exc).__name__}: {exc})") from None
         self.preloaded = (Path(path), model, state)
 
-    def load(self, path):
-        if self.preloaded is not None and Path(path) == self.preloaded[0]:
-            _, model, state = self.preloaded
-            self.preloaded = None
-        else:
-            model, state = self.read(path)
+    def load(self, st, path):
+        """Continue from restart file ``path`` (read before the run when it is the first
+        RESTART's, see :meth:`preload`)."""
+        if self.preloaded is None or Path(path) != self.preloaded[0]:
+            self.preload(st, path)
+        _, model, state = self.preloaded
+        self.preloaded = None
         if state is not None:
             self.state = state
         else:
@@ -333,7 +334,7 @@ class Interpreter:
 
     def do_restart(self, st, first):
         path = self.restart_file(st, first, self.out.path)
-        self.load(path)
+        self.load(st, path)
         self.stopped = False
         self.say(f"restarted from {path} at cycle {self.model.cycles} ({self.model.n} discs, "
                  f"{len(self.model.walls)} walls)")
