@@ -44,6 +44,16 @@ def test_missing_deck_or_folder_said_so(tmp_path, capsys, monkeypatch):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["decks"]  # no run folder made
 
 
+def test_bad_arguments_refused_before_the_folder(tmp_path, capsys):
+    deck = tmp_path / "d.ball"
+    deck.write_text(DECK + "CYCLE 5\n")
+    rc, _, err = run(capsys, "run", str(deck), "-q", "--out", str(tmp_path / "o"), "--threads", "0")
+    assert rc == 2 and "threads (--threads) must be a positive integer, got 0" in err
+    assert not (tmp_path / "o").exists()
+    rc, _, err = run(capsys, "run", "bad\0name", "-q", "--out", str(tmp_path / "o"))
+    assert rc == 2 and "not a file name" in err
+
+
 def test_byte_order_mark_accepted(tmp_path, capsys):
     deck = tmp_path / "bom.ball"
     deck.write_bytes(b"\xef\xbb\xbf" + (DECK + "CYCLE 5\n").encode())

@@ -361,6 +361,8 @@ def open_deck(path):
         raise DeckError(f"{path}: is a folder, not a deck file") from None
     except OSError as exc:
         raise DeckError(f"{path}: cannot read the deck ({exc.strerror or exc})") from None
+    except ValueError as exc:  # a NUL character in the name
+        raise DeckError(f"{str(path)!r}: not a file name ({exc})") from None
 
 
 def file_lines(path):

@@ -57,6 +57,8 @@ def prepare(source, out=None, *, restart=None, overwrite=False, threads=None, pr
     """
     from balldem.deck.interpreter import Interpreter
 
+    if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int) or threads < 1):
+        raise DeckError(f"threads (--threads) must be a positive integer, got {threads!r}")
     deck = deck_source(source)
     first = deck.check()
     if restart is not None and first.name != "RESTART":
