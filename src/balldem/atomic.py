@@ -7,6 +7,12 @@ import tempfile
 from pathlib import Path
 
 
+def _umask():
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def atomic_write_path(path, write_tmp, *, sync=False):
     """Call ``write_tmp(tmp_path)`` to write a temporary file beside ``path`` (for
     writers that take a file name), then rename it over ``path``; on any failure the
@@ -17,6 +23,8 @@ def atomic_write_path(path, write_tmp, *, sync=False):
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(fd)
     try:
+        # mkstemp makes 0600; give the file the mode an ordinary open would (0666 less the umask)
+        os.chmod(tmp, 0o666 & ~_umask())
         write_tmp(tmp)
         if sync:
             with open(tmp, "rb") as fh:

@@ -83,3 +83,16 @@ def test_garbage_file_refused(tmp_path):
     p.write_text("not a checkpoint")
     with pytest.raises(RestartError, match="not a readable"):
         Model.load(p)
+
+
+def test_checkpoint_has_the_mode_of_other_outputs(tmp_path):
+    """Model.save's file gets 0666 less the umask, as files opened normally do (issue 9:
+    restart.npz was 0600 while other outputs were 0644)."""
+    import os
+
+    from tests.model.gas import gas_model
+
+    m = gas_model()
+    m.save(tmp_path / "a.npz")
+    (tmp_path / "b.txt").write_text("x")
+    assert os.stat(tmp_path / "a.npz").st_mode & 0o777 == os.stat(tmp_path / "b.txt").st_mode & 0o777
