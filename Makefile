@@ -13,8 +13,8 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[test]'
 	touch $(STAMP)
 
-demo: $(STAMP)  ## the main job: the 124-disc biaxial test of thesis 8.3, curve, pictures and report in out/demo
-	$(BIN)/balldem reproduce example --out out/demo
+demo: $(STAMP)  ## the main job: the 124-disc biaxial test of thesis 8.3, curve, pictures and report in out/example
+	$(BIN)/balldem reproduce example --out out/example $(DEMO_OPTS)
 
 chapter8: $(STAMP)  ## every test of thesis chapter 8 with its report, in out/chapter8
 	$(BIN)/balldem reproduce chapter8 --out out/chapter8

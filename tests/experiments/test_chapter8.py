@@ -127,6 +127,15 @@ def test_finished_tests_are_not_rerun(run):
     assert not series.is_done(out, changed)  # other parameters: rerun
 
 
+def test_force_reruns_finished_tests(tmp_path):
+    (test,) = _tiny()[:1]
+    first = series.run_series([test], tmp_path, local=True, log=lambda m: None)
+    stamp = (tmp_path / "tests" / test.id / "summary.json").stat().st_mtime_ns
+    again = series.run_series([test], tmp_path, local=True, log=lambda m: None, force=True)
+    assert first["tests"][test.id]["status"] == again["tests"][test.id]["status"] == "ok"
+    assert (tmp_path / "tests" / test.id / "summary.json").stat().st_mtime_ns > stamp
+
+
 def test_result_round_trip(run):
     out, tests, *_ = run
     res = series.load_result(out / "tests" / "size-18")

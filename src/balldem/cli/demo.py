@@ -6,10 +6,11 @@ from __future__ import annotations
 def register(sub):
     p = sub.add_parser("demo", help="the consolidation example: FORM packing consolidated isotropically, history and pictures")
     p.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
-    p.add_argument("--ncols", type=int, default=15)
-    p.add_argument("--nrows", type=int, default=21)
-    p.add_argument("--friction", type=float, default=0.3)
-    p.add_argument("--cell-stress", type=float, default=4000.0)
+    p.add_argument("--ncols", type=int, default=15, help="discs in the long rows of the FORM packing (default 15)")
+    p.add_argument("--nrows", type=int, default=21, help="rows of the FORM packing (default 21)")
+    p.add_argument("--friction", type=float, default=0.3, help="disc friction coefficient μ (default 0.3)")
+    p.add_argument("--cell-stress", type=float, default=4000.0,
+                   help="isotropic stress on the stress-controlled boundary (default 4000, thesis 8.1.2)")
     p.set_defaults(func=run)
 
 

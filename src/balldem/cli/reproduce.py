@@ -21,13 +21,15 @@ from balldem.errors import InputError
 
 def register(subparsers):
     p = subparsers.add_parser("reproduce", help="rerun the thesis's simulated tests (chapter 8) and write a report",
-                              description=__doc__.splitlines()[0])
+                              description=__doc__.splitlines()[0].replace("``", ""))
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
     sub = p.add_subparsers(dest="reproduce_command", metavar="SERIES")
 
     c = sub.add_parser("chapter8", help="every test of thesis chapter 8, in parallel with Dask; DIR/index.html")
     c.add_argument("--out", default="out/chapter8", metavar="DIR", help="output folder (default out/chapter8)")
-    c.add_argument("--quick", action="store_true", help="the reduced series for CI (a few minutes)")
+    c.add_argument("--quick", action="store_true",
+                   help="the reduced series for CI: six tests, about 15 s on 2 cores")
+    c.add_argument("--force", action="store_true", help="rerun tests even when their results exist")
     c.add_argument("--scheduler", metavar="ADDRESS", help="use the existing Dask cluster at ADDRESS "
                    "(e.g. tcp://host:8786; its workers must see DIR) instead of a local cluster")
     c.add_argument("--workers", metavar="N", help="worker processes of the local cluster (default: one per core)")
@@ -40,6 +42,7 @@ def register(subparsers):
 
     e = sub.add_parser("example", help="the built-in example: 124 discs, μ = 0.3, frictionless platens (8.3.1)")
     e.add_argument("--out", default="out/example", metavar="DIR", help="output folder (default out/example)")
+    e.add_argument("--force", action="store_true", help="rerun the test even when its results exist")
     e.set_defaults(func=run_example)
 
 
@@ -80,7 +83,7 @@ def run_chapter8(args):
     if args.scheduler is not None and not str(args.scheduler).strip():
         raise InputError(f"--scheduler must be a Dask scheduler address, got {args.scheduler!r}")
     print(f"balldem reproduce chapter8: {len(tests)} test(s) -> {out}")
-    info = series.run_series(tests, out, scheduler=args.scheduler, workers=workers, log=print)
+    info = series.run_series(tests, out, scheduler=args.scheduler, workers=workers, log=print, force=args.force)
     path, verdicts = report.write_report(out, tests, series_info=info, command="balldem " + " ".join(sys.argv[1:]))
     failed = [i for i, s in info["tests"].items() if s["status"] == "failed"]
     n = {k: sum(v.verdict == k for v in verdicts.values()) for k in ("agrees", "disagrees", "not measured")}
@@ -100,7 +103,7 @@ def run_example(args):
     test = replace(test, parameters=replace(p, snapshot_every=max(1, p.record_every * (c8.TARGET_ROWS // 60))))
     t0 = time.perf_counter()
     print(f"balldem reproduce example: {test.title} -> {out}")
-    info = series.run_series([test], out, local=True, log=print, extras=True)
+    info = series.run_series([test], out, local=True, log=print, extras=True, force=args.force)
     path, verdicts = report.write_report(out, [test], series_info=info, title="balldem example: " + test.title,
                                          command="balldem " + " ".join(sys.argv[1:]))
     s = info["tests"][test.id]

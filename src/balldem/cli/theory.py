@@ -45,7 +45,8 @@ def register(subparsers) -> None:
 
     strength = sub.add_parser("strength", help="yield stress ratio of a regular packing")
     strength.add_argument("--packing", required=True, metavar="P", help=" | ".join(PACKINGS))
-    strength.add_argument("--loading", metavar="L", help=" | ".join(LOADINGS) + " (hex-discs: plane-strain, the default)")
+    strength.add_argument("--loading", metavar="L", help=" | ".join(LOADINGS) + "; required for the sphere packings "
+                          "(fcc, cph, bcc, bct), optional for hex-discs (plane-strain, the only one)")
     strength.add_argument("--mu", required=True, metavar="MU", help="coefficient of interparticle friction (>= 0)")
     strength.add_argument(
         "--dprime", metavar="D",

@@ -109,7 +109,8 @@ def main(argv=None):
     meta = {"machine": platform.machine(), "processor": platform.processor(), "python": platform.python_version(),
             "numba": numba.__version__, "threading_layer": numba.threading_layer(), "cores": numba.config.NUMBA_NUM_THREADS}
     doc = {"meta": meta, "results": results}
-    print(json.dumps(doc, indent=1))
+    print(f"machine: {meta['machine']}, {meta['cores']} cores seen by numba, numba {meta['numba']} "
+          f"({meta['threading_layer']} threading); best of three timings each")
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(doc, fh, indent=1)

@@ -263,8 +263,8 @@ def default_workers(n_tasks):
     return max(1, min(n_tasks, os.cpu_count() or 1))
 
 
-def run_series(tests, out, *, scheduler=None, workers=None, local=False, log=print, extras=False):
-    """Run ``tests`` (skipping finished ones) and return a dict with the statuses
+def run_series(tests, out, *, scheduler=None, workers=None, local=False, log=print, extras=False, force=False):
+    """Run ``tests`` (skipping finished ones unless ``force``) and return a dict with the statuses
     (``tests``: id -> status dict), ``wall_s``, ``workers`` and ``scheduler``; also
     written to ``out/series.json``."""
     out = Path(out)
@@ -278,9 +278,9 @@ def run_series(tests, out, *, scheduler=None, workers=None, local=False, log=pri
     status = {}
     todo = []
     for t in tests:
-        if is_done(out, t):
+        if not force and is_done(out, t):
             status[t.id] = {"id": t.id, "status": "skipped", "reason": "summary.json exists (same parameters)"}
-            log(f"  {t.id}: done before, skipped")
+            log(f"  {t.id}: done before, skipped (--force reruns it)")
         else:
             todo.append(t)
     todo.sort(key=cost, reverse=True)
