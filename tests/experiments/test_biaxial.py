@@ -85,3 +85,18 @@ def test_full_record_every_cycle_agrees_with_the_observer_record():
     # kinetic energy summed in another order; the strain rate from the platen gap's change
     assert np.allclose(full["kinetic_energy"][rows], rec["kinetic_energy"], rtol=1e-12, atol=1e-300)
     assert np.allclose(full["inertial_number"][rows][1:], rec["inertial_number"][1:], rtol=1e-6)
+
+
+def test_progress_bar_over_strain_does_not_change_the_test(capsys):
+    """biaxial(progress=True) shows a bar over the axial strain (issue 11 point 6) and
+    records exactly what the quiet run records."""
+    import numpy as np
+
+    from balldem.experiments.biaxial import biaxial
+
+    kw = dict(ncols=4, nrows=5, max_axial_strain=0.5, record_every=50)
+    loud = biaxial(progress=True, **kw)
+    assert "biaxial 18 discs" in capsys.readouterr().err
+    quiet = biaxial(progress=False, **kw)
+    assert capsys.readouterr().err == ""
+    assert np.array_equal(loud.record, quiet.record)

@@ -117,9 +117,10 @@ class _Recorder:
 
 
 class BiaxialTest:
-    def __init__(self, p: BiaxialParameters, log=None):
+    def __init__(self, p: BiaxialParameters, log=None, progress=None):
         self.p = p.validate()
         self.log = log or (lambda msg: None)
+        self.progress = progress  # True, False, or None: where someone watches (balldem.model.progress)
         self.frames = []
         self.stopped = None
         self.conventions = measure.Conventions()
@@ -227,9 +228,12 @@ class BiaxialTest:
         step = p.move_cycles or 1000
         moving = True
         self.set_platen_speed(p.platen_velocity)
+        bar = _strain_bar(p.max_axial_strain, self.progress, p.label or f"{p.discs} discs")
         try:
             while True:
                 e_ax = rec.rows[-1][2]
+                if bar is not None:
+                    bar.update(max(0.0, min(e_ax, p.max_axial_strain)) - bar.n)
                 if e_ax >= p.max_axial_strain:
                     break
                 if not relaxed and e_ax >= p.relaxation[0]:
@@ -254,6 +258,8 @@ class BiaxialTest:
             m.detach(handle)
             if frames:
                 m.detach(frames)
+            if bar is not None:
+                bar.close()
         return rec
 
     def run(self) -> BiaxialResult:
@@ -304,16 +310,29 @@ class BiaxialTest:
         return out
 
 
-def biaxial(params: BiaxialParameters | None = None, log=None, **kwargs) -> BiaxialResult:
+def _strain_bar(total, progress, label):
+    """A tqdm bar over the axial strain (per cent), where someone watches or when asked."""
+    from balldem.model.progress import interactive
+
+    if not (interactive() if progress is None else progress):
+        return None
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, desc=f"biaxial {label}", unit="% strain", delay=0.0 if progress else 1.0,
+                leave=False, bar_format="{l_bar}{bar}| {n:.2f}/{total:.2f} % [{elapsed}<{remaining}]")
+
+
+def biaxial(params: BiaxialParameters | None = None, log=None, progress=None, **kwargs) -> BiaxialResult:
     """Run one biaxial test (see :class:`BiaxialParameters`; keyword arguments
-    override its fields) and return its :class:`BiaxialResult`."""
+    override its fields) and return its :class:`BiaxialResult`.  ``progress``: a bar
+    over the axial strain (True, False, or None: where someone watches)."""
     p = params or BiaxialParameters()
     if kwargs:
         unknown = set(kwargs) - set(BiaxialParameters.__dataclass_fields__)
         if unknown:
             raise InputError(f"unknown biaxial parameter(s): {', '.join(sorted(unknown))}")
         p = BiaxialParameters(**{**asdict(p), **kwargs})
-    test = BiaxialTest(p, log)
+    test = BiaxialTest(p, log, progress)
     result = test.run()
     result.model = test.m
     return result
