@@ -65,3 +65,30 @@ class RestartError(BallDemError):
 class BoundaryCollapsedError(InstabilityError):
     """Opposite sides of a stress-controlled boundary have met or crossed: the
     sample has failed (for example by sliding along a shear band)."""
+
+
+class WorkingSpaceError(InstabilityError):
+    """A disc centre left the working space 0 ≤ x ≤ W, 0 ≤ y ≤ H of the model
+    (BALL's START W H, a bound).  ``disc``, ``cycle``, ``x`` and ``y`` say which
+    disc, at which cycle and where."""
+
+    def __init__(self, message, *, disc=None, cycle=None, x=None, y=None):
+        super().__init__(message)
+        self.disc = disc
+        self.cycle = cycle
+        self.x = x
+        self.y = y
+
+
+class EnergyGrowthError(InstabilityError):
+    """The kinetic plus strain energy grew beyond the work put in by more than the
+    energy guard's margin (:mod:`balldem.model.guard`): the integration created
+    energy.  ``cycle`` is the cycle of the check that found it, ``since`` the cycle of
+    the check before, ``energy`` the energy then, ``bound`` what it was allowed."""
+
+    def __init__(self, message, *, cycle=None, since=None, energy=None, bound=None):
+        super().__init__(message)
+        self.cycle = cycle
+        self.since = since
+        self.energy = energy
+        self.bound = bound

@@ -21,7 +21,8 @@ for it; the Python writers run between calls too, see :mod:`balldem.model.cycle`
 6. the neighbour list is declared stale when a disc has moved more than half the
    skin since the last build, or a disc plus a wall more than the skin; a disc
    that moved more than the whole skin (so that contacts may have been missed)
-   stops the run as unstable.
+   stops the run as unstable, and so does a disc whose centre left the working
+   space in this cycle (tested in the motion loop, step 3: two comparisons per disc).
 
 The driver runs up to ``ncycles`` cycles and returns early when the list is
 stale or the run went unstable, so Python rebuilds and calls again; nothing is
@@ -53,6 +54,7 @@ from balldem.kernels.layout import (
     NEEDS_REBUILD,
     NOT_FINITE,
     OK,
+    OUTSIDE,
     OVERLAP_TOO_LARGE,
     ROT,
     SPIN,
@@ -82,11 +84,14 @@ from balldem.kernels.layout import (
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy,
-                  energy, track_energy):
+                  energy, track_energy, xmin, xmax, ymin, ymax):
     """Central-difference update of discs i0 ≤ i < i1; returns the largest squared
-    displacement since the last neighbour build, or −1 at a non-finite value
-    (then D[X_REF, 0] is not touched and the index is returned through energy)."""
+    displacement since the last neighbour build, or −1 − i at a non-finite value of
+    disc i (the update stops there), the energy terms, and the first disc whose new
+    centre lies outside the working space xmin ≤ x ≤ xmax, ymin ≤ y ≤ ymax (−1: none;
+    the update goes on, so the cycle completes)."""
     dmax = 0.0
+    outside = -1
     e_glob = 0.0
     e_app = 0.0
     e_grav = 0.0
@@ -132,7 +137,9 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
         D[Y, i] = y
         D[ROT, i] += nw * dt
         if not (abs(x) + abs(y) + abs(nw) < 1e300):
-            return -1.0 - i, e_glob, e_app, e_grav
+            return -1.0 - i, e_glob, e_app, e_grav, outside
+        if not (x >= xmin and x <= xmax and y >= ymin and y <= ymax) and outside < 0:
+            outside = i
         ddx = x - D[X_REF, i]
         ddy = y - D[Y_REF, i]
         dmax = max(dmax, ddx * ddx + ddy * ddy)
@@ -149,7 +156,7 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
                                            + abs(D[MOMENT, i] * mw)) * dt
             e_app += (D[APPLIED_FX, i] * mx + D[APPLIED_FY, i] * my + D[APPLIED_MOMENT, i] * mw) * dt
             e_grav += m * (gx * mx + gy * my) * dt
-    return dmax, e_glob, e_app, e_grav
+    return dmax, e_glob, e_app, e_grav, outside
 
 
 @njit(cache=True, parallel=True, boundscheck=False, error_model="numpy")
@@ -169,6 +176,8 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
 
     ``work.info``: [0] index of the offending disc/pair for an instability status,
     [1], [2] the packing width and height of the last boundary update.
+    ``work.guard``: [0] receives the work the walls did on the discs, every cycle
+    (one product per wall: what the energy guard, :mod:`balldem.model.guard`, needs).
     """
     n = discs.n
     D = discs.D
@@ -191,7 +200,9 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
     c1 = (1.0 - half) / (1.0 + half)
     c2 = dt / (1.0 + half)
     nwall = WL.shape[1]
+    guard = work.guard
     bad = np.zeros(nt, np.int64)
+    outside = np.zeros(nt, np.int64)
     dmax = np.zeros(nt)
     eg = np.zeros((nt, 3))
     nb = sides.shape[0]
@@ -228,11 +239,12 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
             i0 = (t * n) // nt
             i1 = ((t + 1) * n) // nt
             r = _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, motion.local_damping, motion.gx, motion.gy,
-                              energy[t], track_energy)
+                              energy[t], track_energy, motion.xmin, motion.xmax, motion.ymin, motion.ymax)
             dmax[t] = r[0]
             eg[t, 0] = r[1]
             eg[t, 1] = r[2]
             eg[t, 2] = r[3]
+            outside[t] = r[4]
         dm = 0.0
         for t in range(nt):
             if dmax[t] < 0.0:
@@ -253,15 +265,19 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
             if bad[t] != 0:
                 out_info[0] = bad[t]
                 return cyc + 1, OVERLAP_TOO_LARGE
-        # 4. walls move with their prescribed velocities
+        # 4. walls move with their prescribed velocities (and the work they did on the
+        # discs this cycle, −(F·v + M·ω)Δt from the reactions on them, goes to the guard)
         wmax = 0.0
+        wwork = 0.0
         for w in range(nwall):
+            wwork -= (WL[W_FX, w] * WL[W_VX, w] + WL[W_FY, w] * WL[W_VY, w] + WL[W_MOMENT, w] * WL[W_SPIN, w]) * dt
             WL[W_XC, w] += WL[W_VX, w] * dt
             WL[W_YC, w] += WL[W_VY, w] * dt
             WL[W_ANGLE, w] += WL[W_SPIN, w] * dt
             dc = np.sqrt((WL[W_XC, w] - WL[W_XC_REF, w]) ** 2 + (WL[W_YC, w] - WL[W_YC_REF, w]) ** 2)
             dc += abs(WL[W_ANGLE, w] - WL[W_ANGLE_REF, w]) * max(WL[W_H1, w], WL[W_H2, w])
             wmax = max(wmax, dc)
+        guard[0] += wwork
         # 5. the compiled history writer
         if hist.shape[0] > 0:
             history_row(n, D, pairs.start, pairs.pj, pairs.fs, pairs.fn, wall_contacts.disc, wall_contacts.wall,
@@ -272,6 +288,10 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
         if dm > motion.skin:
             # moved more than the whole skin since the last check: contacts may be missed
             return cyc + 1, TOO_FAST
+        for t in range(nt):
+            if outside[t] >= 0:
+                out_info[0] = outside[t]
+                return cyc + 1, OUTSIDE
         if 2.0 * dm > motion.skin or dm + wmax > motion.skin:
             return cyc + 1, NEEDS_REBUILD
     return ncycles, OK

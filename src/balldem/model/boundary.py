@@ -114,6 +114,16 @@ class StressBoundary:
         sides = np.concatenate(parts).astype(np.int32)
         return sides, start, np.array([0, 0, 1, 1], np.int64), np.array([1.0, -1.0, 1.0, -1.0])
 
+    def check(self, discs, horizontal=None, vertical=None):
+        """Raise :class:`InputError` if the lists (the present ones, or those given)
+        could not form a boundary from the present positions; changes nothing."""
+        if self._arrays is not None and horizontal is None and vertical is None:
+            return
+        trial = StressBoundary()
+        trial.horizontal = self.horizontal if horizontal is None else np.asarray(horizontal, np.int64)
+        trial.vertical = self.vertical if vertical is None else np.asarray(vertical, np.int64)
+        trial._side_arrays(discs.D[L.X], discs.D[L.Y])
+
     # ------------------------------------------------------------- controller interface
     def prepare(self, discs, walls):
         D = discs.D
@@ -161,8 +171,40 @@ class StressBoundary:
     def state_meta(self):
         return {"active": self.active, "platens": list(self.platens)}
 
+    @staticmethod
+    def check_state(arrays, meta, n, nwalls):
+        """Check this component's part of a saved state for ``n`` discs and ``nwalls``
+        walls (raises :class:`~balldem.errors.RestartError` naming the field)."""
+        from balldem.model import statecheck as sc
+
+        sc.mapping(meta, "boundary")
+        sc.boolean(sc.get(meta, "active", "boundary"), "boundary.active")
+        platens = sc.sequence(sc.get(meta, "platens", "boundary"), "boundary.platens", 2)
+        b, t = (sc.integer(p, f"boundary.platens[{k}]", minimum=-1, maximum=nwalls - 1) for k, p in enumerate(platens))
+        if (b < 0) != (t < 0) or (b >= 0 and b == t):
+            sc.fail("boundary.platens", f"must be two different walls or none (-1, -1), got {platens}")
+        for key in ("boundary_horizontal", "boundary_vertical"):
+            sc.in_range(sc.array(arrays, key, np.int64, (None,)), key, 0, n)
+        sc.array(arrays, "boundary_stress", np.float64, (2,))
+        keys = [f"boundary_arrays_{k}" for k in range(4)] + ["boundary_shares"]
+        present = [k in arrays for k in keys]
+        if any(present) and not all(present):
+            sc.fail(keys[present.index(False)], "is missing (the boundary's side arrays come together)")
+        if all(present):
+            sides = sc.in_range(sc.array(arrays, keys[0], np.int32, (None,)), keys[0], 0, n)
+            start = sc.array(arrays, keys[1], np.int64, (5,))
+            if start[0] != 0 or start[4] != sides.shape[0] or (np.diff(start) < 0).any():
+                sc.fail(keys[1], f"must rise from 0 to the number of side entries ({sides.shape[0]})")
+            if not np.array_equal(sc.array(arrays, keys[2], np.int64, (4,)), [0, 0, 1, 1]):
+                sc.fail(keys[2], "must be [0, 0, 1, 1] (the axes of the left, right, bottom and top sides)")
+            if not np.array_equal(sc.array(arrays, keys[3], np.float64, (4,)), [1.0, -1.0, 1.0, -1.0]):
+                sc.fail(keys[3], "must be [1, -1, 1, -1] (the inward signs of the sides)")
+            sc.nonnegative(sc.array(arrays, keys[4], np.float64, (sides.shape[0],)), keys[4])
+
     @classmethod
-    def from_state(cls, arrays, meta):
+    def from_state(cls, arrays, meta, n=None, nwalls=None):
+        if n is not None:
+            cls.check_state(arrays, meta, n, nwalls)
         b = cls()
         b.horizontal = np.array(arrays["boundary_horizontal"], np.int64)
         b.vertical = np.array(arrays["boundary_vertical"], np.int64)

@@ -14,7 +14,6 @@ previous checkpoint intact.  A file of another format version is refused.
 from __future__ import annotations
 
 import json
-import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -37,22 +36,60 @@ def save_checkpoint(model, path, extra=None):
 
 
 def read_checkpoint(path):
-    """Return (arrays, model_meta, extra) after checking format and version."""
+    """Return (arrays, model_meta, extra) after checking format and version, and the
+    model's state field by field (:func:`balldem.model.serialize.check_state`): any
+    file that is not a sound restart file raises :class:`RestartError` naming the
+    file and what is wrong with it."""
     path = Path(path)
+    if path.is_dir():
+        raise RestartError(f"{path}: is a folder, not a restart file")
     if not path.is_file():
         raise RestartError(f"{path}: no such restart file")
     try:
         with np.load(path, allow_pickle=False) as z:
-            header = json.loads(bytes(z["header"]).decode())
+            if not isinstance(z, np.lib.npyio.NpzFile):
+                raise ValueError("a single array, not an archive")
+            if "header" not in z.files:
+                raise ValueError("no header")
+            raw = z["header"]
+            if raw.dtype != np.uint8 or raw.ndim != 1:
+                raise ValueError(f"the header is an array of {raw.dtype} with shape {raw.shape}")
+            header = json.loads(bytes(raw).decode())
             arrays = {k[2:]: z[k] for k in z.files if k.startswith("a_")}
-    except (OSError, ValueError, KeyError, zipfile.BadZipFile, json.JSONDecodeError) as exc:
-        raise RestartError(f"{path}: not a readable balldem restart file ({exc})") from None
+    except MemoryError:
+        raise RestartError(f"{path}: not a readable balldem restart file (it claims more memory than there is)") \
+            from None
+    except Exception as exc:  # anything a damaged archive raises: zipfile, numpy's format reader, json, EOF
+        kind = "empty file" if _is_empty(path) else f"{type(exc).__name__}: {exc}"
+        raise RestartError(f"{path}: not a readable balldem restart file ({kind:.300})") from None
+    if not isinstance(header, dict):
+        raise RestartError(f"{path}: not a balldem restart file (its header is a {type(header).__name__}, "
+                           "not a record)")
     if header.get("format") != FORMAT:
-        raise RestartError(f"{path}: not a balldem restart file (format {header.get('format')!r})")
+        raise RestartError(f"{path}: not a balldem restart file (format {header.get('format')!r:.80})")
     if header.get("format_version") != FORMAT_VERSION:
-        raise RestartError(f"{path}: restart file format version {header.get('format_version')} "
+        raise RestartError(f"{path}: restart file format version {header.get('format_version')!r:.40} "
                            f"cannot be read by this balldem, which reads version {FORMAT_VERSION}")
-    return arrays, header["model"], header.get("extra")
+    if "model" not in header:
+        raise RestartError(f"{path}: damaged restart file (its header has no model state)")
+    extra = header.get("extra")
+    if extra is not None and not isinstance(extra, dict):
+        raise RestartError(f"{path}: damaged restart file (its extra data is a {type(extra).__name__}, "
+                           "not a record)")
+    from balldem.model.serialize import check_state
+
+    try:
+        check_state((arrays, header["model"]))
+    except RestartError as exc:
+        raise RestartError(f"{path}: damaged restart file: {exc}") from None
+    return arrays, header["model"], extra
+
+
+def _is_empty(path):
+    try:
+        return path.stat().st_size == 0
+    except OSError:
+        return False
 
 
 def load_checkpoint(path, cls):

@@ -202,8 +202,51 @@ class ContactLists:
     def state_meta(self):
         return {"stale": self.stale, "rebuilds": self.rebuilds}
 
+    @staticmethod
+    def check_state(arrays, meta, n, nwalls):
+        """Check this component's part of a saved state for ``n`` discs and ``nwalls``
+        walls (raises :class:`~balldem.errors.RestartError` naming the field)."""
+        from balldem.model import statecheck as sc
+
+        sc.mapping(meta, "contacts")
+        stale = sc.boolean(sc.get(meta, "stale", "contacts"), "contacts.stale")
+        sc.integer(sc.get(meta, "rebuilds", "contacts"), "contacts.rebuilds", minimum=0)
+        start = sc.array(arrays, "contacts_start", np.int64, (None,))
+        nold = start.shape[0] - 1
+        if nold < 0 or nold > n or (not stale and nold != n):
+            sc.fail("contacts_start", f"has {start.shape[0]} entries for {n} discs (expected {n + 1}"
+                    f"{', or fewer for a stale list' if stale else ''})")
+        npairs = int(start[-1])
+        if start[0] != 0 or (np.diff(start) < 0).any():
+            sc.fail("contacts_start", "must rise from 0 (row starts of the pair list)")
+        pj = sc.array(arrays, "contacts_pj", np.int32, (npairs,))
+        for key in ("contacts_pfs", "contacts_pfn"):
+            sc.array(arrays, key, np.float64, (npairs,))
+        sc.nonnegative(arrays["contacts_pfn"], "contacts_pfn")
+        if npairs:
+            rows = np.repeat(np.arange(nold), np.diff(start))
+            sc.in_range(pj, "contacts_pj", 0, nold)
+            if (pj <= rows).any():
+                sc.fail("contacts_pj", "must list each pair once, from its lower disc slot (j > i)")
+            if (np.diff(pj.astype(np.int64))[np.diff(rows) == 0] <= 0).any():
+                sc.fail("contacts_pj", "must be sorted within each row")
+        wd = sc.array(arrays, "contacts_wall_disc", np.int32, (None,))
+        m = wd.shape[0]
+        wi = sc.array(arrays, "contacts_wall_index", np.int32, (m,))
+        for key in ("contacts_wall_fs", "contacts_wall_fn"):
+            sc.array(arrays, key, np.float64, (m,))
+        sc.nonnegative(arrays["contacts_wall_fn"], "contacts_wall_fn")
+        sc.in_range(wd, "contacts_wall_disc", 0, n)
+        sc.in_range(wi, "contacts_wall_index", 0, nwalls)
+        if m > 1:
+            key = wd.astype(np.int64) * (nwalls + 1) + wi
+            if (np.diff(key) <= 0).any():
+                sc.fail("contacts_wall_disc", "must list the disc–wall candidates once each, by disc then wall")
+
     @classmethod
-    def from_state(cls, arrays, meta, threads):
+    def from_state(cls, arrays, meta, threads, n=None, nwalls=None):
+        if n is not None:
+            cls.check_state(arrays, meta, n, nwalls)
         c = cls()
         for name in _ARRAYS:
             setattr(c, name, np.array(arrays[f"contacts_{name}"]))

@@ -206,7 +206,33 @@ class DiscArrays:
         return {"n": self.n, "sorted": self.sorted, "max_discs": self.max_discs}
 
     @classmethod
+    def check_state(cls, arrays, meta):
+        """Check this component's part of a saved state (raises
+        :class:`~balldem.errors.RestartError` naming the field); returns n."""
+        from balldem.model import statecheck as sc
+
+        sc.mapping(meta, "discs")
+        n = sc.integer(sc.get(meta, "n", "discs"), "discs.n", minimum=0)
+        sc.boolean(sc.get(meta, "sorted", "discs"), "discs.sorted")
+        max_discs = sc.get(meta, "max_discs", "discs")
+        if max_discs is not None:
+            sc.integer(max_discs, "discs.max_discs", minimum=n)
+        D = sc.array(arrays, "discs_D", np.float64, (L.NFIELDS, n))
+        sc.positive(D[L.RADIUS], "discs_D radius row")
+        for row, name in ((L.INV_MASS, "inverse mass"), (L.INV_INERTIA, "inverse moment of inertia")):
+            sc.nonnegative(D[row], f"discs_D {name} row")
+        if ((D[L.INV_MASS] > 0) != (D[L.INV_INERTIA] > 0)).any():
+            sc.fail("discs_D", "gives a disc a mass without a moment of inertia, or the other way round")
+        types = sc.array(arrays, "discs_type_number", np.int64, (n,))
+        sc.positive(types, "discs_type_number", "must hold type numbers (positive)")
+        fix = sc.array(arrays, "discs_fix", np.uint8, (n,))
+        sc.in_range(fix, "discs_fix", 0, (L.FIX_X | L.FIX_Y | L.FIX_SPIN) + 1)
+        sc.permutation(sc.array(arrays, "discs_order", np.int64, (n,)), "discs_order")
+        return n
+
+    @classmethod
     def from_state(cls, arrays, meta):
+        cls.check_state(arrays, meta)
         d = cls(meta["max_discs"])
         n = int(meta["n"])
         d._grow(n)

@@ -47,21 +47,33 @@ class TypeTable:
         self._index: dict[int, int] = {}
         self.version = 0  # bumped on every change, so dependants know to recompute
 
-    def set(self, type_number, **props):
+    @staticmethod
+    def check(type_number, **props):
+        """The type number and the given properties checked (``None``: not given),
+        as ``(type_number, {name: value})``; raises :class:`InputError` and changes
+        nothing otherwise."""
         type_number = integer("type", type_number, minimum=1)
+        values = {}
+        for name, value in props.items():
+            if name in ("radius", "density", "normal_stiffness", "shear_stiffness"):
+                if value is not None:
+                    values[name] = real(name, value, positive=True)
+            elif name in ("friction", "cohesion"):
+                if value is not None:
+                    values[name] = real(name, value, nonnegative=True)
+            else:
+                raise InputError(f"unknown type property {name!r}; expected one of {', '.join(PROPERTY_NAMES)}")
+        return type_number, values
+
+    def set(self, type_number, **props):
+        """Define the type if new and set the properties given; everything is checked
+        before anything changes."""
+        type_number, values = self.check(type_number, **props)
         entry = self.types.get(type_number)
         if entry is None:
             entry = self.types[type_number] = DiscType()
             self._index[type_number] = len(self._index)
-        for name, value in props.items():
-            if value is None:
-                continue
-            if name in ("radius", "density", "normal_stiffness", "shear_stiffness"):
-                value = real(name, value, positive=True)
-            elif name in ("friction", "cohesion"):
-                value = real(name, value, nonnegative=True)
-            else:
-                raise InputError(f"unknown type property {name!r}; expected one of {', '.join(PROPERTY_NAMES)}")
+        for name, value in values.items():
             setattr(entry, name, value)
         self.version += 1
         return entry

@@ -20,6 +20,8 @@ and stable.
 
 from __future__ import annotations
 
+import functools
+
 import numba
 import numpy as np
 
@@ -29,6 +31,7 @@ from balldem.model.boundary import StressBoundary
 from balldem.model.checkpoint import load_checkpoint, save_checkpoint
 from balldem.model.damping import RayleighDamping, critical_step
 from balldem.model.discs import DiscArrays
+from balldem.model.guard import EnergyGuard
 from balldem.model.history import CompiledHistory
 from balldem.model.materials import TypeTable
 from balldem.model.packing import hexagonal_rows
@@ -39,6 +42,24 @@ from balldem.model.stepper import Stepper
 from balldem.model.triggers import Periodic, Trigger, Writers
 from balldem.model.validate import integer, real
 from balldem.model.walls import WallTable
+
+#: the most cycles one ``cycle`` call may run (the counters are 64-bit integers)
+MAX_CYCLES = 2 ** 62
+
+
+def _edits(method):
+    """Marks a public method that changes the state outside the cycle.  Each such
+    method checks everything before it changes anything (so a call that raises
+    leaves the model as it was); after it succeeds the energy guard takes a new
+    reference (:mod:`balldem.model.guard`)."""
+
+    @functools.wraps(method)
+    def wrapper(self, *args, **kwargs):
+        result = method(self, *args, **kwargs)
+        self._guard.invalidate()
+        return result
+
+    return wrapper
 
 
 class Model:
@@ -63,13 +84,29 @@ class Model:
     overlap_limit : float
         A run stops with :class:`InstabilityError` when an overlap exceeds this
         fraction of the smaller radius of the contact (default 0.5).
+    energy_margin : float or None
+        The energy guard's margin (:mod:`balldem.model.guard`): a run stops with
+        :class:`~balldem.errors.EnergyGrowthError` when the kinetic plus strain energy
+        exceeds the energy at the last check plus the work put in since by more than
+        this fraction of their magnitudes (default 1); None switches the guard off.
+    bounded : bool
+        True (default, BALL's): the working space is a bound, and a disc whose centre
+        leaves it stops the run with :class:`~balldem.errors.WorkingSpaceError`
+        naming the disc and the cycle (tested every cycle in the motion loop).
+        False: the working space only bounds where discs may be created.
+
+    Notes
+    -----
+    Every public method checks all its arguments before it changes anything: a call
+    that raises :class:`~balldem.errors.BallDemError` leaves the model as it was.
     """
 
     DEFAULT_THREADS = 2
     #: below this many discs the chunks run on one thread (settable per model)
     PARALLEL_MIN_DISCS = 2_000
 
-    def __init__(self, width, height, *, max_discs=None, max_walls=None, threads=None, skin=None, overlap_limit=0.5):
+    def __init__(self, width, height, *, max_discs=None, max_walls=None, threads=None, skin=None, overlap_limit=0.5,
+                 energy_margin=1.0, bounded=True):
         self.width = real("width", width, positive=True)
         self.height = real("height", height, positive=True)
         max_discs = None if max_discs is None else integer("max_discs", max_discs, minimum=0)
@@ -77,6 +114,11 @@ class Model:
         self.threads = self.DEFAULT_THREADS if threads is None else integer("threads", threads, minimum=1)
         self.skin = None if skin is None else real("skin", skin, positive=True)
         self.overlap_limit = real("overlap_limit", overlap_limit, positive=True)
+        self.energy_margin = None if energy_margin is None else real("energy_margin", energy_margin, positive=True)
+        self._guard = EnergyGuard()
+        if not isinstance(bounded, (bool, np.bool_)):
+            raise InputError(argument="bounded", reason=f"must be True or False, got {bounded!r}")
+        self.bounded = bool(bounded)
         self.state = State(DiscArrays(max_discs), walls=WallTable(max_walls))
         self.types = TypeTable()
         self.boundary = StressBoundary()
@@ -117,25 +159,36 @@ class Model:
         return self.state.discs.max_discs
 
     @property
+    def bounds(self):
+        """(x_min, x_max, y_min, y_max) the disc centres must stay within while cycling:
+        the working space when ``bounded``, the whole plane otherwise."""
+        if self.bounded:
+            return 0.0, self.width, 0.0, self.height
+        return -np.inf, np.inf, -np.inf, np.inf
+
+    @property
     def walls_table(self) -> WallTable:
         return self.state.walls
 
     # ------------------------------------------------------------------ materials
+    @_edits
     def set_type(self, type, radius=None, density=None, normal_stiffness=None, shear_stiffness=None,
                  friction=None, cohesion=None):
         """Define or change properties of a disc/wall type (BALL's RADIUS, DENSITY,
         NORMALSTIFFNESS, SHEARSTIFFNESS, FRICTION, COHESION).  See
         :class:`balldem.model.materials.DiscType` for units."""
-        old = self.types.types.get(int(type)) if isinstance(type, (int, np.integer)) else None
+        type, values = self.types.check(type, radius=radius, density=density, normal_stiffness=normal_stiffness,
+                                        shear_stiffness=shear_stiffness, friction=friction, cohesion=cohesion)
+        old = self.types.types.get(type)
         old_radius = old.radius if old else None
-        self.types.set(type, radius=radius, density=density, normal_stiffness=normal_stiffness,
-                       shear_stiffness=shear_stiffness, friction=friction, cohesion=cohesion)
+        self.types.set(type, **values)
+        radius, density = values.get("radius"), values.get("density")
         d = self.state.discs
         if d.n and (radius is not None or density is not None):
-            mask = d.type_number[:d.n] == int(type)
+            mask = d.type_number[:d.n] == type
             if mask.any():
                 if radius is not None and radius != old_radius:
-                    d.radius[mask] = float(radius)
+                    d.radius[mask] = radius
                     self.state.contacts.stale = True
                 self._refresh_mass(mask)
         self._timestep = None
@@ -150,6 +203,7 @@ class Model:
             d.set_mass(mask & (numbers == number), *self.types.mass_and_inertia(number))
 
     # ------------------------------------------------------------------ discs
+    @_edits
     def create_discs(self, x, y, type):
         """Create discs of one type at the given centres (BALL's CREATE, for many).
 
@@ -165,17 +219,17 @@ class Model:
         numpy.ndarray
             The new discs' numbers (1-based, stable).
         """
-        x = np.atleast_1d(np.asarray(x, float))
-        y = np.atleast_1d(np.asarray(y, float))
+        try:
+            x = np.atleast_1d(np.asarray(x, float))
+            y = np.atleast_1d(np.asarray(y, float))
+        except (TypeError, ValueError, OverflowError):
+            raise InputError(f"x and y must be sequences of real numbers, got {x!r} and {y!r}"[:300]) from None
         if x.shape != y.shape or x.ndim != 1:
             raise InputError(f"x and y must be equal-length sequences, got shapes {x.shape} and {y.shape}")
         r = self.types.require(type, "radius", what="disc").radius
-        bad = ~(np.isfinite(x) & np.isfinite(y)) | (x < 0) | (x > self.width) | (y < 0) | (y > self.height)
-        if bad.any():
-            k = int(np.argmax(bad))
-            raise InputError(f"disc centre ({float(x[k])!r}, {float(y[k])!r}) is outside the working space "
-                             f"0 ≤ x ≤ {self.width}, 0 ≤ y ≤ {self.height}")
+        self._check_inside(x, y)
         d = self.state.discs
+        d.check_room(x.size)
         s = d.append(x, y, r, type)
         mask = np.zeros(d.n, bool)
         mask[s] = True
@@ -196,11 +250,27 @@ class Model:
         from the bottom, left to right."""
         ncols = integer("ncols", ncols, minimum=2)
         nrows = integer("nrows", nrows, minimum=1)
+        x0, y0 = real("x0", x0), real("y0", y0)
+        if radius is None:
+            r = self.types.require(type, "radius", what="disc").radius
+        else:
+            type, values = self.types.check(type, radius=radius)
+            r = values["radius"]
+        from balldem.model.packing import form_count
+
+        self.state.discs.check_room(form_count(ncols, nrows))
+        x, y = hexagonal_rows(ncols, nrows, r, x0, y0)
+        self._check_inside(x, y)
         if radius is not None:
-            self.set_type(type, radius=radius)
-        r = self.types.require(type, "radius", what="disc").radius
-        x, y = hexagonal_rows(ncols, nrows, r, real("x0", x0), real("y0", y0))
+            self.set_type(type, radius=r)
         return self.create_discs(x, y, type)
+
+    def _check_inside(self, x, y):
+        bad = ~(np.isfinite(x) & np.isfinite(y)) | (x < 0) | (x > self.width) | (y < 0) | (y > self.height)
+        if bad.any():
+            k = int(np.argmax(bad))
+            raise InputError(f"disc centre ({float(x[k])!r}, {float(y[k])!r}) is outside the working space "
+                             f"0 ≤ x ≤ {self.width}, 0 ≤ y ≤ {self.height}")
 
     def auto_discs(self, xl, xu, yl, yu, n, ntry, seed, type=1):
         """BALL's AUTO: try ``ntry`` uniformly random positions in the box
@@ -222,10 +292,12 @@ class Model:
     def _slots(self, discs):
         return self.state.discs.slots_of(discs)
 
+    @_edits
     def fix(self, discs, x=False, y=False, spin=False):
         """Hold the x velocity, y velocity and/or spin of the given discs at zero."""
         self.state.discs.hold(self._slots(discs), x, y, spin)
 
+    @_edits
     def free(self, discs, x=True, y=True, spin=True):
         """Release the given fixities."""
         self.state.discs.release(self._slots(discs), x, y, spin)
@@ -239,34 +311,41 @@ class Model:
             discs = np.arange(1, self.n + 1)
         self.fix(discs, spin=True)
 
+    @_edits
     def set_velocity(self, disc, vx=None, vy=None, spin=None):
         """Set any of a disc's velocity components ``vx``, ``vy`` (length per unit time)
         and ``spin`` (radians per unit time, anticlockwise); those not given are kept.
         Velocities are those of the half step (central differences)."""
         d = self.state.discs
         i = d.slot_of(disc)
-        for name, value, row in (("vx", vx, L.VX), ("vy", vy, L.VY), ("spin", spin, L.SPIN)):
-            if value is not None:
-                d.D[row, i] = real(name, value)
+        new = [(row, real(name, value)) for name, value, row in (("vx", vx, L.VX), ("vy", vy, L.VY), ("spin", spin, L.SPIN))
+               if value is not None]
+        for row, value in new:
+            d.D[row, i] = value
 
+    @_edits
     def apply_force(self, disc, fx=0.0, fy=0.0, moment=0.0):
         """A constant external force (``fx``, ``fy``) and ``moment`` (anticlockwise) on disc
         ``disc``, added to its contact forces every cycle until changed (0 removes it)."""
         d = self.state.discs
         i = d.slot_of(disc)
-        d.D[L.APPLIED_FX, i] = real("fx", fx)
-        d.D[L.APPLIED_FY, i] = real("fy", fy)
-        d.D[L.APPLIED_MOMENT, i] = real("moment", moment)
+        fx, fy, moment = real("fx", fx), real("fy", fy), real("moment", moment)
+        d.D[L.APPLIED_FX, i] = fx
+        d.D[L.APPLIED_FY, i] = fy
+        d.D[L.APPLIED_MOMENT, i] = moment
 
+    @_edits
     def zero_velocities(self):
         """BALL's ZERO: all disc velocities and spins set to zero."""
         d = self.state.discs
         d.D[[L.VX, L.VY, L.SPIN], :d.n] = 0.0
 
+    @_edits
     def reset_rotations(self):
         """BALL's RESET: the rotation (radius vector angle) of every disc set to zero."""
         self.state.discs.row(L.ROT)[:] = 0.0
 
+    @_edits
     def reset_cycles(self):
         """BALL's RETURN: the cycle counter set to zero (time is kept); writers keep
         their schedules relative to the new zero (see :class:`~balldem.model.triggers.Periodic`)."""
@@ -274,6 +353,7 @@ class Model:
         self.cycles = 0
 
     # ------------------------------------------------------------------ walls
+    @_edits
     def define_wall(self, name, xc, yc, angle_deg, h1, h2, vx=0.0, vy=0.0, spin_deg=0.0, type=1):
         """BALL's DEFWALL: a wall segment (see :mod:`balldem.model.walls`).
 
@@ -318,8 +398,11 @@ class Model:
                                           xc=xc, yc=yc, angle_deg=angle, h1=h1, h2=h2)
         if moved:
             self.state.contacts.stale = True
+        if moved or type is not None:  # the guard counts the work of walls at any velocity
+            self._guard.invalidate()
         self._timestep = None
 
+    @_edits
     def delete_wall(self, name):
         """Remove a wall (its contacts go with it).  A wall that is a platen of the stress
         boundary cannot be deleted while it is one (``set_platens(None, None)`` first)."""
@@ -346,6 +429,7 @@ class Model:
         return self._fraction
 
     @fraction.setter
+    @_edits
     def fraction(self, value):
         value = real("fraction", value, positive=True)
         if value > 1.0:
@@ -359,14 +443,19 @@ class Model:
         return self._gravity
 
     @gravity.setter
+    @_edits
     def gravity(self, value):
-        gx, gy = value
+        try:
+            gx, gy = value
+        except (TypeError, ValueError):
+            raise InputError(f"gravity must be a pair (gx, gy), got {value!r}") from None
         self._gravity = (real("gx", gx), real("gy", gy))
 
     def set_gravity(self, gx=None, gy=None):
         """Set g_x and/or g_y (those given)."""
         self.gravity = (self._gravity[0] if gx is None else gx, self._gravity[1] if gy is None else gy)
 
+    @_edits
     def set_damping(self, lmin, fmin, im=0, ik=0):
         """BALL's DAMPING LMIN FMIN IM IK (Rayleigh damping; see :mod:`balldem.model.damping`)."""
         self._damping = RayleighDamping.from_ball(lmin, fmin, im, ik)
@@ -382,6 +471,7 @@ class Model:
         """The local damping coefficient (0: none)."""
         return self._local_damping
 
+    @_edits
     def set_local_damping(self, coefficient):
         """Local non-viscous damping (Cundall 1987; PFC's and YADE's default, 0.7 typical):
         each force and moment component is reduced by coefficient·``|F|`` against the velocity."""
@@ -391,23 +481,36 @@ class Model:
         self._local_damping = c
 
     # ------------------------------------------------------------------ the stress boundary
+    @_edits
     def constrain_horizontally(self, discs):
-        """BALL's HORIZONTALLY CONSTRAINED DISCS: these discs carry the horizontal stress."""
-        self.boundary.set_lists(horizontal=self._slots(discs))
+        """BALL's HORIZONTALLY CONSTRAINED DISCS: these discs carry the horizontal stress.
+        The list must be empty or lie on two opposite sides (left and right of the
+        discs' mean x) now."""
+        slots = self._slots(discs)
+        self.boundary.check(self.state.discs, horizontal=slots)
+        self.boundary.set_lists(horizontal=slots)
 
+    @_edits
     def constrain_vertically(self, discs):
-        """BALL's VERTICALLY CONSTRAINED DISCS: these discs carry the vertical stress."""
-        self.boundary.set_lists(vertical=self._slots(discs))
+        """BALL's VERTICALLY CONSTRAINED DISCS: these discs carry the vertical stress.
+        The list must be empty or lie on two opposite sides (below and above the
+        discs' mean y) now."""
+        slots = self._slots(discs)
+        self.boundary.check(self.state.discs, vertical=slots)
+        self.boundary.set_lists(vertical=slots)
 
+    @_edits
     def set_boundary_stress(self, sx, sy):
         """Target stresses σ_x (on the horizontally constrained discs) and σ_y (on the
         vertically constrained ones), compression positive; see :mod:`balldem.model.boundary`."""
         self.boundary.set_stress(real("sx", sx), real("sy", sy))
 
+    @_edits
     def clear_boundary_stress(self):
         """Stop applying the boundary stresses (the lists are kept)."""
         self.boundary.active = False
 
+    @_edits
     def set_platens(self, bottom, top):
         """Walls ``bottom`` and ``top`` (names) act as platens (thesis 7.3.2, fig 7.2): the
         vertically constrained discs are released and the packing height used for
@@ -436,15 +539,33 @@ class Model:
         if idx.size != 4:
             raise InputError(f"corners must name four corner discs, got {len(idx)}")
         self.types.require(type, "normal_stiffness", "shear_stiffness", what="platen")
+        real("cell_stress", cell_stress)
+        walls = self.state.walls
+        try:
+            bottom, top = (str(nm).strip().upper() for nm in names)
+        except (TypeError, ValueError):
+            raise InputError(f"names must be two wall names, got {names!r}") from None
+        if bottom == top:
+            raise InputError(f"the bottom and top platens must be two different walls, got {bottom!r} twice")
+        for nm in (bottom, top):
+            walls.check_new_name(nm)
+        if walls.max_walls is not None and len(walls) + 2 > walls.max_walls:
+            raise InputError(f"cannot define the platens {bottom!r} and {top!r}: the limit NWALL = "
+                             f"{walls.max_walls} walls would be exceeded ({len(walls)} exist)")
+        self.boundary.check(self.state.discs, vertical=np.zeros(0, np.int64))
         d = self.state.discs
         x, r = d.x[idx], d.radius[idx]
         xl, xr = float((x - r).min()), float((x + r).max())
         xc, half = 0.5 * (xl + xr), xr - xl
         yb = float((d.y - d.radius).min())
         yt = float((d.y + d.radius).max())
-        walls = (self.define_wall(names[0], xc, yb, 0.0, half, half, type=type),
-                 self.define_wall(names[1], xc, yt, 0.0, half, half, type=type))
-        self.set_platens(*names)
+        for v in (xc, yb, yt, half):
+            real("platen position", v)  # finite (checked before anything changes)
+        if not half > 0.0:
+            raise InputError(f"the corner discs {list(corners)} span no width: the platens would have zero length")
+        walls = (self.define_wall(bottom, xc, yb, 0.0, half, half, type=type),
+                 self.define_wall(top, xc, yt, 0.0, half, half, type=type))
+        self.set_platens(bottom, top)
         self.set_boundary_stress(cell_stress, 0.0)
         return walls
 
@@ -504,6 +625,8 @@ class Model:
         Writers attached with :meth:`attach` run when their triggers fire.
         """
         n = integer("n", n, minimum=0)
+        if n > MAX_CYCLES:
+            raise InputError(argument="n", reason=f"must be at most {MAX_CYCLES} (2**62) cycles, got {n}")
         if n == 0:
             return
         self.prepare()

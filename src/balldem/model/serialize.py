@@ -6,17 +6,26 @@ walls, the boundary controllers; the model adds materials, controls, the clock,
 energy accumulators and the thread-chunk count, so that a model restored from its
 state continues bit-identically.  Writers (Python callables) are not state;
 whoever attached them attaches them again.
+
+:func:`model_from_state` checks the state field by field before it builds anything
+(:func:`check_state`; each component checks its own part), so that a damaged or
+forged state — a restart file — is refused with a
+:class:`~balldem.errors.RestartError` naming the field, never loaded half-way or
+into a model that fails later.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from balldem.errors import InputError, RestartError
+from balldem.kernels import layout as L
+from balldem.model import statecheck as sc
 from balldem.model.boundary import StressBoundary
 from balldem.model.contacts import ContactLists
 from balldem.model.damping import RayleighDamping
 from balldem.model.discs import DiscArrays
-from balldem.model.materials import DiscType
+from balldem.model.materials import PROPERTY_NAMES, DiscType
 from balldem.model.walls import WallTable
 
 
@@ -36,15 +45,97 @@ def model_state(model):
         "track_energy": model.track_energy, "energy_baseline": model.energy_baseline,
         "types": {str(k): vars(v) for k, v in model.types.types.items()},
         "type_order": [int(k) for k in model.types._index],
-        "timestep": model._timestep,
+        "timestep": model._timestep, "energy_margin": model.energy_margin, "bounded": model.bounded,
     }
     return arrays, meta
 
 
-def model_from_state(cls, state):
+def check_state(state):
+    """Check a saved state (``(arrays, meta)``) field by field: types, shapes,
+    finiteness, physical ranges, indices in range, the disc order a permutation,
+    the lists consistent with the counts.  Raises :class:`RestartError` naming the
+    first field at fault; returns None when the state is sound."""
+    if not isinstance(state, (tuple, list)) or len(state) != 2:
+        raise RestartError("restart state: must be a pair (arrays, metadata)")
     arrays, meta = state
+    sc.mapping(arrays, "arrays")
+    sc.mapping(meta, "model")
+    g = lambda key: sc.get(meta, key, "")  # noqa: E731
+    sc.real(g("width"), "width", positive=True)
+    sc.real(g("height"), "height", positive=True)
+    threads = sc.integer(g("threads"), "threads", minimum=1)
+    sc.real(g("skin"), "skin", positive=True, optional=True)
+    sc.real(g("overlap_limit"), "overlap_limit", positive=True)
+    if "bounded" in meta:
+        sc.boolean(meta["bounded"], "bounded")
+    if meta.get("energy_margin") is not None:
+        sc.real(meta["energy_margin"], "energy_margin", positive=True)
+    fraction = sc.real(g("fraction"), "fraction", positive=True)
+    if fraction > 1.0:
+        sc.fail("fraction", f"must not exceed 1, got {fraction!r}")
+    damping = sc.sequence(g("damping"), "damping", 4)
+    sc.real(damping[0], "damping[0] (lmin)", nonnegative=True)
+    sc.real(damping[1], "damping[1] (fmin)", nonnegative=True)
+    sc.integer(damping[2], "damping[2] (im)", minimum=0, maximum=1)
+    sc.integer(damping[3], "damping[3] (ik)", minimum=0, maximum=1)
+    try:
+        RayleighDamping.from_ball(*damping)
+    except InputError as exc:
+        sc.fail("damping", f"is not valid: {exc}")
+    local = sc.real(g("local_damping"), "local_damping", nonnegative=True)
+    if local >= 1.0:
+        sc.fail("local_damping", f"must be below 1, got {local!r}")
+    for k, v in enumerate(sc.sequence(g("gravity"), "gravity", 2)):
+        sc.real(v, f"gravity[{k}]")
+    sc.real(g("time_base"), "time_base")
+    at_base = sc.integer(g("steps_at_base"), "steps_at_base", minimum=0)
+    sc.integer(g("steps"), "steps", minimum=at_base)
+    sc.real(g("dt_base"), "dt_base", positive=True, optional=True)
+    sc.integer(g("cycles"), "cycles", minimum=0)
+    sc.boolean(g("track_energy"), "track_energy")
+    sc.real(g("energy_baseline"), "energy_baseline")
+    sc.real(g("timestep"), "timestep", positive=True, optional=True)
+    types = sc.mapping(g("types"), "types")
+    order = sc.sequence(g("type_order"), "type_order")
+    for k, t in enumerate(order):
+        sc.integer(t, f"type_order[{k}]", minimum=1)
+    if len(set(order)) != len(order) or set(map(str, order)) != set(types):
+        sc.fail("type_order", f"must list each type of 'types' once, got {order} for types {sorted(types)}")
+    for key, props in types.items():
+        sc.mapping(props, f"types[{key}]")
+        if set(props) != set(PROPERTY_NAMES):
+            sc.fail(f"types[{key}]", f"must have exactly the properties {', '.join(PROPERTY_NAMES)}, "
+                    f"got {', '.join(map(str, props))}")
+        for name in ("radius", "density", "normal_stiffness", "shear_stiffness"):
+            sc.real(props[name], f"types[{key}].{name}", positive=True, optional=True)
+        for name in ("friction", "cohesion"):
+            sc.real(props[name], f"types[{key}].{name}", nonnegative=True)
+    n = DiscArrays.check_state(arrays, g("discs"))
+    used = np.unique(arrays["discs_type_number"])
+    for t in used.tolist():
+        if str(t) not in types or types[str(t)]["radius"] is None:
+            sc.fail("discs_type_number", f"holds type {t}, which is not a defined type with a radius")
+    nw = WallTable.check_state(arrays, g("walls"))
+    ContactLists.check_state(arrays, g("contacts"), n, nw)
+    StressBoundary.check_state(arrays, g("boundary"), n, nw)
+    sc.array(arrays, "energy", np.float64, (threads, L.NENERGY))
+    sc.array(arrays, "info", np.float64, (3,))
+
+
+def model_from_state(cls, state):
+    """The model of a saved state, after :func:`check_state`."""
+    check_state(state)
+    arrays, meta = state
+    try:
+        return _build(cls, arrays, meta)
+    except InputError as exc:  # pragma: no cover - check_state refuses what the constructors would
+        raise RestartError(f"restart state: {exc}") from None
+
+
+def _build(cls, arrays, meta):
     m = cls(meta["width"], meta["height"], threads=meta["threads"], skin=meta["skin"],
-            overlap_limit=meta["overlap_limit"])
+            overlap_limit=meta["overlap_limit"], energy_margin=meta.get("energy_margin", 1.0),
+            bounded=meta.get("bounded", True))
     for number in meta["type_order"]:
         m.types.set(number)
         m.types.types[number] = DiscType(**meta["types"][str(number)])

@@ -18,7 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from balldem.errors import BoundaryCollapsedError, InputError, InstabilityError
+from balldem.errors import BoundaryCollapsedError, InputError, InstabilityError, WorkingSpaceError
 from balldem.kernels import layout as L
 from balldem.kernels.cycle2d import run_cycles
 from balldem.model.ordering import spatial_permutation
@@ -41,12 +41,17 @@ class MotionKernel(NamedTuple):
     skin: float
     overlap_limit: float
     track_energy: bool
+    xmin: float  # the working space, a bound: (0, width, 0, height), or ±inf when not bounded
+    xmax: float
+    ymin: float
+    ymax: float
 
 
 class WorkKernel(NamedTuple):
     F: np.ndarray  # (threads, 3, capacity) per-thread force and moment buffers
     energy: np.ndarray  # (threads, NENERGY) energy accumulators
     info: np.ndarray  # (3,) status details
+    guard: np.ndarray  # (1,) work of the walls since the energy guard's last check
 
 
 class Stepper:
@@ -92,6 +97,8 @@ class Stepper:
             types.require(int(number), "radius", "density", "normal_stiffness", "shear_stiffness", what="disc")
         for k, number in enumerate(walls.type_numbers):
             types.require(number, "normal_stiffness", "shear_stiffness", what=f"wall {walls.names[k]}")
+        for c in m.controllers:
+            c.check(d)  # before anything changes (a rebuild may re-sort the discs)
         d.type_index[:d.n] = self._type_index_vector()
         self._wall_types = np.array([types.index(t) for t in walls.type_numbers], np.int32)
         self._tables = MaterialKernel(*types.pair_tables())
@@ -123,9 +130,11 @@ class Stepper:
         done = 0
         gx, gy = m.gravity
         motion = MotionKernel(dt, m.damping.alpha, m.damping.beta, m.local_damping, gx, gy, m.skin_length(),
-                              m.overlap_limit, m.track_energy)
-        work = WorkKernel(self.F, m._energy, m._info)
+                              m.overlap_limit, m.track_energy, *m.bounds)
+        guard = m._guard
+        work = WorkKernel(self.F, m._energy, m._info, guard.wall_work)
         boundary = m.boundary.kernel()
+        guard.begin(m, self._tables, self._wall_types)
         while done < ncycles:
             if s.contacts.stale:
                 self.rebuild()
@@ -145,6 +154,7 @@ class Stepper:
                 s.contacts.stale = True
             elif status != L.OK:
                 self._raise(status)
+            guard.after(m, self._tables, self._wall_types)
         return done
 
     def _raise(self, status):
@@ -177,6 +187,15 @@ class Stepper:
                 f"the stress-controlled boundary collapsed at cycle {m.cycles}: the packing width "
                 f"({info[1]:.6g}) or height ({info[2]:.6g}) between opposite sides is no longer "
                 f"positive (discs squeezed out of a side); the sample has failed")
+        if status == L.OUTSIDE:
+            k = int(info[0])
+            x, y = float(d.D[L.X, k]), float(d.D[L.Y, k])
+            raise WorkingSpaceError(
+                f"the run went unstable at cycle {m.cycles}: disc {d.number(k)} left the working space "
+                f"0 ≤ x ≤ {m.width}, 0 ≤ y ≤ {m.height} (its centre is at ({x:.6g}, {y:.6g})); "
+                f"contain the discs with walls or enlarge the working space (START W H; Model(..., bounded=False) "
+                f"makes it no bound)",
+                disc=d.number(k), cycle=m.cycles, x=x, y=y)
         if status == L.NOT_FINITE:
             raise InstabilityError(
                 f"the run went unstable at cycle {m.cycles}: disc {d.number(int(info[0]))} has a non-finite "

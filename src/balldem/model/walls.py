@@ -50,12 +50,21 @@ class WallTable:
                 return k
         raise InputError(f"no wall named {name!r}; walls defined: {', '.join(self.names) or 'none'}")
 
-    def define(self, name, xc, yc, angle_deg, h1, h2, vx=0.0, vy=0.0, spin_deg=0.0, type_number=1):
+    def check_new_name(self, name):
+        """The name of a new wall (stripped, upper case), checked: not empty, at most
+        16 characters (the records' width), not taken."""
         key = str(name).strip().upper()
         if not key:
             raise InputError("wall name must not be empty")
+        if len(key) > WALL_DTYPE["name"].itemsize // 4:
+            raise InputError(f"wall name {key[:40]!r} is too long (at most {WALL_DTYPE['name'].itemsize // 4} "
+                             "characters)")
         if key in self.names:
             raise InputError(problem=f"a wall named {key!r} already exists", use="alter_wall")
+        return key
+
+    def define(self, name, xc, yc, angle_deg, h1, h2, vx=0.0, vy=0.0, spin_deg=0.0, type_number=1):
+        key = self.check_new_name(name)
         if self.max_walls is not None and len(self.names) >= self.max_walls:
             raise InputError(f"cannot define wall {key!r}: the limit NWALL = {self.max_walls} walls is reached")
         h1 = real("h1", h1, nonnegative=True)
@@ -74,9 +83,11 @@ class WallTable:
         col[W_XC_REF] = col[W_XC]
         col[W_YC_REF] = col[W_YC]
         col[W_ANGLE_REF] = col[W_ANGLE]
+        type_number = integer("type", type_number, minimum=1)
+        # everything is checked: now change the table
         self.data = np.ascontiguousarray(np.concatenate([self.data, col], axis=1))
         self.names.append(key)
-        self.type_numbers.append(integer("type", type_number, minimum=1))
+        self.type_numbers.append(type_number)
         return len(self.names) - 1
 
     def alter(self, name, vx=None, vy=None, spin_deg=None, type_number=None, xc=None, yc=None, angle_deg=None,
@@ -136,8 +147,37 @@ class WallTable:
     def state_meta(self):
         return {"max_walls": self.max_walls, "names": list(self.names), "types": list(self.type_numbers)}
 
+    @staticmethod
+    def check_state(arrays, meta):
+        """Check this component's part of a saved state (raises
+        :class:`~balldem.errors.RestartError` naming the field); returns the wall count."""
+        from balldem.model import statecheck as sc
+
+        sc.mapping(meta, "walls")
+        names = sc.sequence(sc.get(meta, "names", "walls"), "walls.names")
+        nw = len(names)
+        limit = WALL_DTYPE["name"].itemsize // 4
+        for k, name in enumerate(names):
+            if not isinstance(name, str) or not name or name != name.strip().upper() or len(name) > limit:
+                sc.fail(f"walls.names[{k}]", f"must be a wall name (upper case, 1 to {limit} characters), "
+                        f"got {name!r:.40}")
+        if len(set(names)) != nw:
+            sc.fail("walls.names", "must not name a wall twice")
+        types = sc.sequence(sc.get(meta, "types", "walls"), "walls.types", nw)
+        for k, t in enumerate(types):
+            sc.integer(t, f"walls.types[{k}]", minimum=1)
+        max_walls = sc.get(meta, "max_walls", "walls")
+        if max_walls is not None:
+            sc.integer(max_walls, "walls.max_walls", minimum=nw)
+        data = sc.array(arrays, "walls", np.float64, (NWALL_FIELDS, nw))
+        sc.nonnegative(data[W_H1], "walls h1 row")
+        sc.nonnegative(data[W_H2], "walls h2 row")
+        sc.positive(data[W_H1] + data[W_H2], "walls h1 + h2", "must be positive (a wall has a length)")
+        return nw
+
     @classmethod
     def from_state(cls, arrays, meta):
+        cls.check_state(arrays, meta)
         w = cls(meta["max_walls"])
         w.data = np.ascontiguousarray(arrays["walls"])
         w.names = list(meta["names"])
