@@ -4,10 +4,11 @@ from balldem import Model
 
 
 def gas_model(n_side=7, walls=True, friction=0.0, threads=1, seed=3, radius_ratio=1.0):
-    """Discs with random velocities in a square box (or without walls)."""
+    """Discs with random velocities in a square box, or without walls (then the working
+    space is no bound: the discs fly apart freely)."""
     rng = np.random.default_rng(seed)
     L = 4.0 * n_side + 4.0
-    m = Model(L + 20, L + 20, threads=threads)
+    m = Model(L + 20, L + 20, threads=threads, bounded=walls)
     m.set_type(1, radius=1.0, density=1.0, normal_stiffness=1e5, shear_stiffness=1e5, friction=friction)
     m.set_type(2, radius=1.0 / radius_ratio, density=1.0, normal_stiffness=1e5, shear_stiffness=1e5, friction=friction)
     m.set_type(3, normal_stiffness=1e5, shear_stiffness=1e5, friction=friction)

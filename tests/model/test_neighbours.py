@@ -69,7 +69,7 @@ def test_pairs_match_brute_force_polydisperse():
 
 
 def test_walls_moving_and_rotating_contacts_found():
-    m = Model(60, 60, threads=1)
+    m = Model(60, 60, threads=1, bounded=False)  # discs fall off the sweeping wall's ends and out of the space
     m.set_type(1, radius=0.5, density=1.0, normal_stiffness=1e5, shear_stiffness=1e5, friction=0.2)
     rng = np.random.default_rng(1)
     gx, gy = np.meshgrid(np.arange(20, 40, 1.5), np.arange(20, 40, 1.5))
