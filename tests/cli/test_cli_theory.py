@@ -24,3 +24,25 @@ def test_theory_strength_digits(capsys):
     for bad in ("0", "18", "x"):
         rc, out, err = run(capsys, "theory", "strength", "--packing", "hex-discs", "--mu", "0.3", "--digits", bad)
         assert rc == 2 and "--digits must be" in err and out == ""
+
+
+def test_every_packing_prints_its_formulas(capsys):
+    """fcc, cph, bcc and bct print each equation's formula, as hex-discs does (issue 11
+    point 10), and the fcc plane-strain formula printed gives the printed ratio."""
+    import math
+    import re
+
+    cases = [("fcc", "axisymmetric", ()), ("fcc", "plane-strain", ()), ("cph", "axisymmetric", ()),
+             ("cph", "plane-strain", ()), ("bcc", "axisymmetric", ()), ("bct", "plane-strain", ("--dprime", "1.5"))]
+    for packing, loading, extra in cases:
+        rc, out, _ = run(capsys, "theory", "strength", "--packing", packing, "--loading", loading, "--mu", "0.2",
+                         *extra)
+        eqs = [line for line in out.splitlines() if re.match(r"\s+\(\d\.\d+\)", line)]
+        assert rc == 0 and eqs and all("=" in line or "≤" in line for line in eqs), (packing, loading, out)
+    rc, out, _ = run(capsys, "theory", "strength", "--packing", "fcc", "--loading", "plane-strain", "--mu", "0.3",
+                     "--digits", "full")
+    mu = 0.3
+    s = math.sqrt(1 + 4 * mu * mu / 3)
+    k = 4 * mu * math.sqrt(2 / 3)
+    printed = float(re.search(r"σ1/σ3: (\S+)", out).group(1))
+    assert printed == __import__("pytest").approx((3 * s + 1 + k) / (3 * s - 1 - k), rel=1e-14)

@@ -153,6 +153,22 @@ def _digits(text) -> int | None:
     return n
 
 
+#: the formula of each equation the sphere packings' strengths use (as implemented in
+#: balldem.theory; docs/theory/chapter3.md and chapter4.md give them with their derivations)
+EQUATION_TEXT = {
+    "3.28": "σ1/σ3 = 2(1 + μ)/(1 − μ)   [Dantu 1961, fcc, σ1 along a cube axis]",
+    "3.30": "σ1/σ3 = 4(√2 + μ)/(√2 − 2μ)   [Dantu 1961, cph, σ1 along the hexad axis]",
+    "3.36": "σ1/σ3 = (2/3)t(t + tanφ)/(1 − t·tanφ) + (4/3)t(t + tanφ/s)/(1 − 4t·tanφ/s),"
+            " t = tan j0, s = √(1 + 3 sin²j0), j0 = arctan √2, tanφ = μ   [Leussink & Wittke 1963]",
+    "3.46": "σ1/σ3 = (3s + 1 + 4μ√(2/3))/(3s − 1 − 4μ√(2/3)), s = √(1 + 4μ²/3)   [Rennie 1959, critical]",
+    "4.10": "dε = diag(c/l², b/m², a/n²), a + b + c = 0   [strain increment of the slip mechanism]",
+    "4.19": "F² = c²/l² + b²/m² + a²/n²   [tangential force directions]",
+    "4.25": "σ/I₁ = diag(l² + μc/F, m² + μb/F, n² + μa/F)   [average stress at yield; the ratio σz/σx]",
+    "4.26": "2/3 ≤ D' ≤ 2   [the body-centred tetragonal family]",
+    "4.27": "D' = l²/n², n² = m² = 1/(D' + 2), l² = D'/(D' + 2)   [packing factor]",
+}
+
+
 def _ratio_text(ratio: float, digits: int | None) -> str:
     return repr(ratio) if digits is None else f"{ratio:.{digits}g}"
 
@@ -208,5 +224,7 @@ def run_strength(args) -> int:
     print("equations:")
     for eq in equations:
         text = str(eq)
-        print(f"  {text if not text[0].isdigit() else '(' + text + ')'}")
+        if text[0].isdigit():
+            text = f"({text})" + (f" {EQUATION_TEXT[text]}" if text in EQUATION_TEXT else "")
+        print(f"  {text}")
     return 0
