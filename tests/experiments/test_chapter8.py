@@ -189,3 +189,11 @@ def test_runs_on_an_existing_cluster(tmp_path):
     assert info["scheduler"] == cluster.scheduler_address
     assert info["tests"][tests[0].id]["status"] == "ok"
     assert (tmp_path / "tests" / tests[0].id / "summary.json").is_file()
+
+
+def test_series_progress_bar(tmp_path, capsys):
+    (test,) = _tiny()[:1]
+    info = series.run_series([test], tmp_path, local=True, progress=True)
+    assert info["tests"][test.id]["status"] == "ok"
+    err = capsys.readouterr().err
+    assert "series" in err and "test" in err

@@ -263,7 +263,8 @@ def default_workers(n_tasks):
     return max(1, min(n_tasks, os.cpu_count() or 1))
 
 
-def run_series(tests, out, *, scheduler=None, workers=None, local=False, log=print, extras=False, force=False):
+def run_series(tests, out, *, scheduler=None, workers=None, local=False, log=print, extras=False, force=False,
+               progress=None):
     """Run ``tests`` (skipping finished ones unless ``force``) and return a dict with the statuses
     (``tests``: id -> status dict), ``wall_s``, ``workers`` and ``scheduler``; also
     written to ``out/series.json``."""
@@ -284,15 +285,21 @@ def run_series(tests, out, *, scheduler=None, workers=None, local=False, log=pri
         else:
             todo.append(t)
     todo.sort(key=cost, reverse=True)
+    bar = _series_bar(len(todo), progress)
+    say = log
+    if bar is not None and log is print:
+        say = bar.write  # lines above the bar, not through it
 
     def started(info):
         if info["mode"] != "in-process":
-            log(f"  running {len(todo)} test(s) on {info['workers']} Dask worker(s) ({info['mode']})")
+            say(f"  running {len(todo)} test(s) on {info['workers']} Dask worker(s) ({info['mode']})")
 
     def finished(t, s, k, n):
         status[t.id] = s
         extra = f" {s['error']}" if s["status"] == "failed" else ""
-        log(f"  [{k}/{n}] {t.id}: {s['status']} ({s.get('seconds', 0):.1f} s){extra}")
+        say(f"  [{k}/{n}] {t.id}: {s['status']} ({s.get('seconds', 0):.1f} s){extra}")
+        if bar is not None:
+            bar.update(1)
 
     def lost(t, exc, trace):  # the task could not run, or its worker died
         return record_failure(out, t, f"{type(exc).__name__}: {exc}", trace)
@@ -300,12 +307,25 @@ def run_series(tests, out, *, scheduler=None, workers=None, local=False, log=pri
     _, info = run_tasks(run_test, todo, args=(str(out),), kwargs={"extras": extras}, scheduler=scheduler,
                         workers=workers, local=local, key=lambda t: f"balldem-{t.id}-{t.key()}",
                         on_start=started, on_done=finished, on_error=lost)
+    if bar is not None:
+        bar.close()
     wall = time.perf_counter() - t0
     series = {"wall_s": round(wall, 2), **info, "finished": time.strftime("%Y-%m-%d %H:%M:%S"),
               "cpu_count": os.cpu_count(), "host": platform.node(),
               "tests": {i: status[i] for i in ids}}
     write_json(out / "series.json", series)
     return series
+
+
+def _series_bar(total, progress):
+    """A tqdm bar over the tests of a series, where someone watches (or when asked)."""
+    from balldem.model.progress import interactive
+
+    if total == 0 or not (interactive() if progress is None else progress):
+        return None
+    from tqdm.auto import tqdm
+
+    return tqdm(total=total, desc="series", unit="test", leave=False)
 
 
 # ---------------------------------------------------------------------- the engine (the series and balldem.sweep)

@@ -447,4 +447,6 @@ def _reporter(progress):
     on = interactive(sys.stderr) if progress is None else bool(progress)
     if not on:
         return lambda line: None
-    return lambda line: print(line, file=sys.stderr, flush=True)
+    from tqdm.auto import tqdm
+
+    return lambda line: tqdm.write(line, file=sys.stderr)  # above any progress bar in view
