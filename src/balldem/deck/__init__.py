@@ -74,9 +74,19 @@ def run_deck(source, out=None, *, restart=None, threads=None, progress=None, ech
     folder.log(f"balldem {__version__}: run of {deck.file}")
     old = {}
     if handle_signals and threading.current_thread() is threading.main_thread():
+        from balldem.atomic import abort_process
+
         def request(signum, frame):
+            # The first SIGINT or SIGTERM asks the run to stop at the next check (the
+            # restart file is written); a second Ctrl-C stops it at once, without one.
+            # Raising KeyboardInterrupt here would not be safe: the handler runs between
+            # any two bytecodes, also inside numba's calls back into Python, which turn
+            # the exception into a SystemError traceback.  So the process ends itself:
+            # temporary files of writes in progress removed (the previous restart file
+            # is untouched), killed by SIGINT as by the default action (status 130).
             if interp.interrupt is not None and signum == signal.SIGINT:
-                raise KeyboardInterrupt  # a second Ctrl-C: stop at once
+                abort_process(signum, "\nballdem: interrupted again: stopped at once; no restart file written "
+                                      "for this stop (the last one written is intact)\n")
             interp.interrupt = signum
 
         for sig in (signal.SIGINT, signal.SIGTERM):

@@ -35,10 +35,15 @@ def _cell_grid(n, D, skin):
         ymax = max(ymax, D[Y, i])
     cs = 2.0 * rmax + skin
     while True:
-        ncx = int((xmax - xmin) / cs) + 1
-        ncy = int((ymax - ymin) / cs) + 1
-        if ncx * ncy <= 4 * n + 16:
-            break
+        # (the cell counts are converted to integers only when they fit: a disc far
+        # away, 1e200 say, would overflow them and index outside the grid)
+        fx = (xmax - xmin) / cs
+        fy = (ymax - ymin) / cs
+        if fx < 2e9 and fy < 2e9:
+            ncx = int(fx) + 1
+            ncy = int(fy) + 1
+            if ncx * ncy <= 4 * n + 16:
+                break
         cs *= 1.5
     cell_of = np.empty(n, np.int64)
     counts = np.zeros(ncx * ncy + 1, np.int64)

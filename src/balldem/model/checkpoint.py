@@ -27,12 +27,24 @@ FORMAT_VERSION = 2  # 2: the state written component by component (issue 8)
 
 def save_checkpoint(model, path, extra=None):
     """Write ``model``'s exact state to ``path``; ``extra`` is JSON-able data of the
-    caller's (for example a deck interpreter's own state), returned by :func:`read_checkpoint`."""
+    caller's (for example a deck interpreter's own state), returned by :func:`read_checkpoint`.
+    A write that fails (a full disk, a folder that cannot be written) raises
+    :class:`OSError` naming ``path``, and leaves the previous file at ``path`` as it was
+    and no temporary file."""
     arrays, meta = model.state_dict()
     header = {"format": FORMAT, "format_version": FORMAT_VERSION, "model": meta, "extra": extra}
     payload = {f"a_{k}": v for k, v in arrays.items()}
     payload["header"] = np.frombuffer(json.dumps(header).encode(), dtype=np.uint8)
-    atomic_write_bytes(path, lambda fh: np.savez(fh, **payload))
+    try:
+        atomic_write_bytes(path, lambda fh: np.savez(fh, **payload))
+    except OSError as exc:  # a full disk, a file size limit, a folder that cannot be written
+        if exc.errno is None:
+            raise
+        # the message names the checkpoint (not its temporary file), and what else was at fault
+        detail, other = exc.strerror or str(exc), exc.filename
+        if other is not None and str(other) != str(path) and not Path(other).name.startswith(f".{Path(path).name}."):
+            detail += f" ({other})"
+        raise OSError(exc.errno, detail, str(path)) from exc
 
 
 def read_checkpoint(path):

@@ -111,6 +111,16 @@ def check_state(state):
         for name in ("friction", "cohesion"):
             sc.real(props[name], f"types[{key}].{name}", nonnegative=True)
     n = DiscArrays.check_state(arrays, g("discs"))
+    D = arrays["discs_D"]
+    for row, name in ((L.X, "x"), (L.Y, "y")):
+        if n and not (np.abs(D[row]) < 1e300).all():  # the kernels' finiteness bound
+            sc.fail(f"discs_D {name} row", "holds a coordinate beyond ±1e300")
+    if meta.get("bounded", True) and n:
+        outside = (D[L.X] < 0) | (D[L.X] > meta["width"]) | (D[L.Y] < 0) | (D[L.Y] > meta["height"])
+        if outside.any():
+            k = int(np.argmax(outside))
+            sc.fail("discs_D", f"puts a disc centre at ({D[L.X, k]!r}, {D[L.Y, k]!r}), outside the working space "
+                    f"0 ≤ x ≤ {meta['width']}, 0 ≤ y ≤ {meta['height']}")
     used = np.unique(arrays["discs_type_number"])
     for t in used.tolist():
         if str(t) not in types or types[str(t)]["radius"] is None:
