@@ -72,7 +72,8 @@ def test_energy_injected_outside_the_accounts_is_caught():
 
 def test_check_interval_scales_with_the_model():
     assert EnergyGuard.interval(2, 1) == 1
-    assert EnergyGuard.interval(1000, 3000) == 20
+    assert EnergyGuard.interval(20, 30) == 5
+    assert EnergyGuard.interval(250, 750) == 100
     assert EnergyGuard.interval(100_000, 300_000) == 100
 
 

@@ -29,9 +29,11 @@ When.  A first pass (the reference) at the first cycle after anything was change
 through the API (every :class:`~balldem.Model` method that changes the state outside
 the cycle drops the reference), then a check at the first return of the compiled
 loop (a neighbour rebuild, a writer due, the end of a ``cycle`` call) at least
-``interval`` cycles after the last one, interval = min(100, max(1, (N + pairs) // 200)):
-every return for small models, every 100 cycles or more for large ones, where a
-pass costs about a fifth of a cycle, so the guard costs at most 0.2 % there.
+``interval`` cycles after the last one, interval = min(100, max(1, (N + pairs) // 10)):
+every return for a few discs (where a pass costs less than the Python work around
+each return of the compiled loop), every 100 cycles or more from about 1000 discs and
+pairs on.  A pass costs about 0.4 of a cycle (measured at 10⁵ discs, one thread), so
+the guard costs at most 0.4 % there.
 
 What it can catch: energy created by the integration — a step too large for the
 stiffest contact (FRACTION close to 1 with the stiffness of a pair in series, discs
@@ -72,7 +74,7 @@ class EnergyGuard:
     """The energy guard of a model (see the module docstring)."""
 
     MAX_INTERVAL = 100
-    COST_PER_CYCLE = 200  # discs + pairs per cycle of interval below MAX_INTERVAL
+    COST_PER_CYCLE = 10  # discs + pairs per cycle of interval below MAX_INTERVAL
 
     def __init__(self):
         self.last = None  # _Point of the last check, None: take a reference first
