@@ -11,6 +11,8 @@ handler now ends the process itself (``balldem.atomic.abort_process``)."""
 import random
 import shutil
 import signal
+import subprocess
+import sys
 import time
 
 import pytest
@@ -88,3 +90,45 @@ def test_many_signals_at_random_moments(first_run, tmp_path):
              for _ in range(SLOW_CASES)]
     outcomes = run_cases(first_run, tmp_path, cases, seed=91)
     assert sum(outcomes.values()) == SLOW_CASES
+
+
+#: two SIGINTs that land exactly where the SystemError came from: SIGALRM goes off while
+#: the first neighbour build of a 9950-disc packing runs in compiled code, and its
+#: handler, run by numba's call back into Python at the end of that build, sends them
+IN_REBUILD = """
+import os, signal, sys
+import balldem.model.contacts as contacts
+from balldem import Model
+from balldem.deck import run_deck
+
+warm = Model(10, 10)  # the compiled kernels loaded (from numba's cache) beforehand
+warm.set_type(1, radius=0.5, density=1.0, normal_stiffness=1e5, shear_stiffness=1e5)
+warm.form_packing(3, 2, 1)
+warm.cycle(2)
+real, armed = contacts.build_disc_pairs, [True]
+
+def alarm(signum, frame):
+    os.kill(os.getpid(), signal.SIGINT)
+    os.kill(os.getpid(), signal.SIGINT)
+
+def build(*args):
+    if armed[0]:
+        armed[0] = False
+        signal.setitimer(signal.ITIMER_REAL, 0.0005)
+    return real(*args)
+
+signal.signal(signal.SIGALRM, alarm)
+contacts.build_disc_pairs = build
+run_deck("START\\n220 220 4 20000 0\\nBIG\\nRADIUS 1.0 1\\nDENSITY 1000 1\\nNORM 1e6 1\\nSHEA 1e6 1\\n"
+         "FORM\\n100 100 1 1.0\\nCYCLE\\n1000000\\n", out=sys.argv[1], progress=False)
+"""
+
+
+def test_two_sigints_inside_a_neighbour_rebuild(tmp_path):
+    """Deterministic: before the fix this gave the SystemError traceback every time
+    (4 of 4 tries); now the run stops at once, killed by SIGINT, with its message."""
+    out = tmp_path / "run"
+    p = subprocess.run([sys.executable, "-c", IN_REBUILD, str(out)], capture_output=True, text=True, timeout=120)
+    no_traceback(p.stderr)
+    assert p.returncode == -INT, (p.returncode, p.stderr[-2000:])
+    assert "stopped at once" in p.stderr and not temporaries(out)
