@@ -122,3 +122,14 @@ def test_a_disc_very_far_away_does_not_break_the_neighbour_grid():
     m.cycle(3)
     assert len(m.contacts) == 1  # discs 1 and 2 overlap
     assert math.isfinite(float(np.sum(m.discs["x"])))
+
+
+@pytest.mark.parametrize("bounded", [True, False])
+def test_non_finite_still_named_as_such(bounded):
+    """The working-space test and the finiteness test are one comparison chain in the
+    motion loop: a disc driven to infinity is reported as non-finite either way."""
+    m = falling_disc(bounded=bounded)
+    m.apply_force(1, fx=1e308)
+    m.set_velocity(1, vx=1e300)
+    with pytest.raises(InstabilityError, match="disc 1 has a non-finite position or velocity"):
+        m.cycle(10)

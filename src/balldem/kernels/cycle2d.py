@@ -22,7 +22,7 @@ for it; the Python writers run between calls too, see :mod:`balldem.model.cycle`
    skin since the last build, or a disc plus a wall more than the skin; a disc
    that moved more than the whole skin (so that contacts may have been missed)
    stops the run as unstable, and so does a disc whose centre left the working
-   space in this cycle (tested in the motion loop, step 3: two comparisons per disc).
+   space in this cycle (tested in the motion loop, step 3, with the finiteness test).
 
 The driver runs up to ``ncycles`` cycles and returns early when the list is
 stale or the run went unstable, so Python rebuilds and calls again; nothing is
@@ -136,10 +136,13 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
         D[X, i] = x
         D[Y, i] = y
         D[ROT, i] += nw * dt
-        if not (abs(x) + abs(y) + abs(nw) < 1e300):
-            return -1.0 - i, e_glob, e_app, e_grav, outside
-        if not (x >= xmin and x <= xmax and y >= ymin and y <= ymax) and outside < 0:
-            outside = i
+        # one test for both stops (NaN fails every comparison); the bounds are finite
+        # (±1e300 when the working space is no bound), so an infinite x or y fails it too
+        if not (x >= xmin and x <= xmax and y >= ymin and y <= ymax and abs(nw) < 1e300):
+            if not (abs(x) + abs(y) + abs(nw) < 1e300):
+                return -1.0 - i, e_glob, e_app, e_grav, outside
+            if outside < 0:
+                outside = i
         ddx = x - D[X_REF, i]
         ddy = y - D[Y_REF, i]
         dmax = max(dmax, ddx * ddx + ddy * ddy)

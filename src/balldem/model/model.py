@@ -161,10 +161,11 @@ class Model:
     @property
     def bounds(self):
         """(x_min, x_max, y_min, y_max) the disc centres must stay within while cycling:
-        the working space when ``bounded``, the whole plane otherwise."""
+        the working space when ``bounded``, otherwise ±1e300 (beyond which the cycle
+        calls a value not finite)."""
         if self.bounded:
             return 0.0, self.width, 0.0, self.height
-        return -np.inf, np.inf, -np.inf, np.inf
+        return -1e300, 1e300, -1e300, 1e300
 
     @property
     def walls_table(self) -> WallTable:
