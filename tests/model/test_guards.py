@@ -133,3 +133,14 @@ def test_non_finite_still_named_as_such(bounded):
     m.set_velocity(1, vx=1e300)
     with pytest.raises(InstabilityError, match="disc 1 has a non-finite position or velocity"):
         m.cycle(10)
+
+
+def test_a_model_stopped_outside_the_space_saves_and_loads(tmp_path):
+    m = falling_disc()
+    with pytest.raises(WorkingSpaceError):
+        m.cycle(100_000)
+    m.save(tmp_path / "r.npz")
+    again = Model.load(tmp_path / "r.npz")  # to be looked at: not refused
+    assert again.discs["y"][0] < 0.0
+    with pytest.raises(WorkingSpaceError, match="disc 1 left the working space"):
+        again.cycle(1)

@@ -115,12 +115,8 @@ def check_state(state):
     for row, name in ((L.X, "x"), (L.Y, "y")):
         if n and not (np.abs(D[row]) < 1e300).all():  # the kernels' finiteness bound
             sc.fail(f"discs_D {name} row", "holds a coordinate beyond ±1e300")
-    if meta.get("bounded", True) and n:
-        outside = (D[L.X] < 0) | (D[L.X] > meta["width"]) | (D[L.Y] < 0) | (D[L.Y] > meta["height"])
-        if outside.any():
-            k = int(np.argmax(outside))
-            sc.fail("discs_D", f"puts a disc centre at ({D[L.X, k]!r}, {D[L.Y, k]!r}), outside the working space "
-                    f"0 ≤ x ≤ {meta['width']}, 0 ≤ y ≤ {meta['height']}")
+    # (a disc outside the working space is not refused: a model that stopped because one
+    # left it may be saved and loaded to be looked at; its next cycle stops again)
     used = np.unique(arrays["discs_type_number"])
     for t in used.tolist():
         if str(t) not in types or types[str(t)]["radius"] is None:
