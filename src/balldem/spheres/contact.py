@@ -1,0 +1,292 @@
+"""Sphere–sphere and sphere–wall contact forces: the force–displacement law of
+Cundall & Strack (1979), Géotechnique 29(1) 47–65, as the 2-D engine uses it
+(:mod:`balldem.kernels.contact2d`, thesis 6.3.2), with the shear force a 3-D vector.
+
+Per contact, with unit normal n from body i to body j (from the wall to the sphere):
+
+* overlap U = r_i + r_j − d; the contact point is the middle of the overlap (thesis
+  6.2.2), at lever arm a_i = r_i − U/2 from the centre of i (a_j likewise);
+* normal force on j: F_n = k_n U (linear spring) plus the dashpot −β k_n v_n (Rayleigh
+  stiffness-proportional damping, thesis 8.1.1);
+* relative velocity of j's contact point to i's: v = (v_j − v_i) − (a_i ω_i + a_j ω_j) × n,
+  v_n = v·n, v_t = v − v_n n;
+* shear force: incremental, carried per contact as a vector F_s.  Each step it is
+  first carried with the contact plane as the normal turns, then incremented,
+  F_s ← F_s − k_s v_t Δt.  The carrying is the two-step rigid-rotation correction of
+  Šmilauer et al., *Yade documentation*, "DEM formulation" (2015), §"Contact
+  model: shear force" (``ScGeom::rotate``; also Šmilauer & Chareyre 2010, and the PFC3D
+  manual, "Contact models: linear", which rotates the shear force the same way):
+
+  1. F_s ← F_s − F_s × (n_old × n), the rotation that takes the old normal to the new;
+  2. F_s ← F_s − F_s × (½Δt ((ω_i + ω_j)·n) n), the rigid twist about n at the mean spin;
+
+  then its normal component, left by the first-order rotations, is removed, so F_s
+  stays exactly in the contact plane.  n_old, the normal of the previous step, is not
+  stored: central differences moved the centres by exactly v Δt, so d_old = d − Δv Δt
+  and n_old × n = Δt (d × Δv)/(d_old·d) to first order in the rotation (the sine of
+  the angle by |d_old||d| ≈ d_old·d; the difference is of second order);
+* Coulomb limit |F_s| ≤ μ F_n + c (cohesion c) on the elastic normal force: beyond
+  it F_s is scaled back onto the limit; the shear dashpot −β k_s v_t is not applied
+  while sliding (thesis 8.1.1);
+* k_n, k_s are the two bodies' stiffnesses in series and μ, c the smaller of the two
+  (thesis 6.3.2 step 8), from the per-pair-of-types tables.
+
+The force on j is F = F_n n + F_s (total, with the dashpots); on i, −F.  The moment
+about j's centre is (−a_j n) × F = −a_j n × F_s, about i's (a_i n) × (−F) = −a_i n × F_s;
+with d = a_i + a_j the pair's moments and the forces' moment d n × F_s cancel, so
+angular momentum is conserved exactly (up to rounding).  Kernels accumulate into a
+force buffer ``out`` of shape (6, N): force x, y, z, moment x, y, z.
+"""
+
+import numpy as np
+from numba import njit
+
+from balldem.spheres.layout import (
+    E_CONTACT_DAMPING, E_FRICTION, E_WALL_WORK, NPAIR, P_FN, P_FSX, P_FSY, P_FSZ, RADIUS, VX, VY, VZ,
+    W_FX, W_FY, W_FZ, W_NX, W_NY, W_NZ, W_PX, W_PY, W_PZ, W_VX, W_VY, W_VZ, WX, WY, WZ, X, Y, Z,
+)
+
+assert NPAIR == 4
+
+
+@njit(cache=True, inline="always", error_model="numpy", fastmath={"nsz", "contract"})
+def shear_update(fx, fy, fz, rx, ry, rz, tw, nx, ny, nz, vtx, vty, vtz, ks, dt):
+    """The shear force carried from the last step (fx, fy, fz), turned by the rotation
+    (rx, ry, rz) = n_old × n, then twisted about n by the angle ``tw``, projected onto the
+    plane normal to n and incremented by −k_s v_t Δt (see the module docstring)."""
+    # 1. F ← F − F × (n_old × n)
+    ax = fx - (fy * rz - fz * ry)
+    ay = fy - (fz * rx - fx * rz)
+    az = fz - (fx * ry - fy * rx)
+    # 2. F ← F − F × (tw n)
+    bx = ax - tw * (ay * nz - az * ny)
+    by = ay - tw * (az * nx - ax * nz)
+    bz = az - tw * (ax * ny - ay * nx)
+    # the normal component the first-order rotations leave
+    p = bx * nx + by * ny + bz * nz
+    return (bx - p * nx - ks * vtx * dt, by - p * ny - ks * vty * dt, bz - p * nz - ks * vtz * dt)
+
+
+@njit(cache=True, inline="always", error_model="numpy", fastmath={"nsz", "contract"})
+def coulomb(fx, fy, fz, fmax, ks, vtx, vty, vtz, beta, track_energy):
+    """The Coulomb limit |F_s| ≤ fmax on the shear force: returns the stored shear force,
+    the total one (with the dashpot −β k_s v_t unless sliding) and the friction
+    dissipation fmax (|F_trial| − fmax)/k_s of the step (as :func:`balldem.kernels.contact2d.contact_law`)."""
+    f2 = fx * fx + fy * fy + fz * fz
+    if f2 > fmax * fmax:
+        f = np.sqrt(f2)
+        s = fmax / f
+        e = fmax * (f - fmax) / ks if track_energy else 0.0
+        fx *= s
+        fy *= s
+        fz *= s
+        return fx, fy, fz, fx, fy, fz, e, True
+    bk = beta * ks
+    return fx, fy, fz, fx - bk * vtx, fy - bk * vty, fz - bk * vtz, 0.0, False
+
+
+@njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, COH, dt, beta, out, energy,
+                       track_energy, overlap_limit, bad):
+    """Forces of the neighbour pairs of spheres i0 ≤ i < i1 (half list, j > i; the image
+    of j shifted by ``SHIFT[pimg[k]]`` in a periodic box).  ``bad[0]`` receives 1 + the
+    index of a pair whose overlap exceeds ``overlap_limit`` × the smaller radius."""
+    e_fric = 0.0
+    e_damp = 0.0
+    for i in range(i0, i1):
+        k0 = start[i]
+        k1 = start[i + 1]
+        if k0 == k1:
+            continue
+        xi = D[X, i]
+        yi = D[Y, i]
+        zi = D[Z, i]
+        ri = D[RADIUS, i]
+        vxi = D[VX, i]
+        vyi = D[VY, i]
+        vzi = D[VZ, i]
+        wxi = D[WX, i]
+        wyi = D[WY, i]
+        wzi = D[WZ, i]
+        ti = dtype[i]
+        fxi = 0.0
+        fyi = 0.0
+        fzi = 0.0
+        mxi = 0.0
+        myi = 0.0
+        mzi = 0.0
+        for k in range(k0, k1):
+            j = pj[k]
+            c = pimg[k]
+            dx = D[X, j] + SHIFT[c, 0] - xi
+            dy = D[Y, j] + SHIFT[c, 1] - yi
+            dz = D[Z, j] + SHIFT[c, 2] - zi
+            rj = D[RADIUS, j]
+            rs = ri + rj
+            d2 = dx * dx + dy * dy + dz * dz
+            if d2 >= rs * rs:
+                P[k, P_FSX] = 0.0
+                P[k, P_FSY] = 0.0
+                P[k, P_FSZ] = 0.0
+                P[k, P_FN] = 0.0
+                continue
+            d = np.sqrt(d2)
+            inv = 1.0 / d
+            nx = dx * inv
+            ny = dy * inv
+            nz = dz * inv
+            u = rs - d
+            tj = dtype[j]
+            kn = KN[ti, tj]
+            ks = KS[ti, tj]
+            ai = ri - 0.5 * u
+            aj = rj - 0.5 * u
+            dvx = D[VX, j] - vxi
+            dvy = D[VY, j] - vyi
+            dvz = D[VZ, j] - vzi
+            wxj = D[WX, j]
+            wyj = D[WY, j]
+            wzj = D[WZ, j]
+            # n_old × n = Δt (d × Δv) / (d_old · d), d_old = d − Δv Δt
+            s = dt / (d2 - dt * (dx * dvx + dy * dvy + dz * dvz))
+            rx = s * (dy * dvz - dz * dvy)
+            ry = s * (dz * dvx - dx * dvz)
+            rz = s * (dx * dvy - dy * dvx)
+            tw = 0.5 * dt * ((wxi + wxj) * nx + (wyi + wyj) * ny + (wzi + wzj) * nz)
+            # relative velocity at the contact point: Δv − (a_i ω_i + a_j ω_j) × n
+            cx = ai * wxi + aj * wxj
+            cy = ai * wyi + aj * wyj
+            cz = ai * wzi + aj * wzj
+            vx = dvx - (cy * nz - cz * ny)
+            vy = dvy - (cz * nx - cx * nz)
+            vz = dvz - (cx * ny - cy * nx)
+            vn = vx * nx + vy * ny + vz * nz
+            vtx = vx - vn * nx
+            vty = vy - vn * ny
+            vtz = vz - vn * nz
+            fsx, fsy, fsz = shear_update(P[k, P_FSX], P[k, P_FSY], P[k, P_FSZ], rx, ry, rz, tw, nx, ny, nz,
+                                         vtx, vty, vtz, ks, dt)
+            fn = kn * u
+            fsx, fsy, fsz, ftx, fty, ftz, de, sliding = coulomb(fsx, fsy, fsz, MU[ti, tj] * fn + COH[ti, tj], ks,
+                                                                vtx, vty, vtz, beta, track_energy)
+            P[k, P_FSX] = fsx
+            P[k, P_FSY] = fsy
+            P[k, P_FSZ] = fsz
+            P[k, P_FN] = fn
+            fnt = fn - beta * kn * vn
+            if track_energy:
+                e_fric += de
+                e_damp += beta * kn * vn * vn * dt
+                if not sliding:
+                    e_damp += beta * ks * (vtx * vtx + vty * vty + vtz * vtz) * dt
+            if u > overlap_limit * min(ri, rj):
+                bad[0] = k + 1
+            # force on j, F = fnt n + F_s; moments −a n × F_s on both
+            fx = fnt * nx + ftx
+            fy = fnt * ny + fty
+            fz = fnt * nz + ftz
+            qx = ny * ftz - nz * fty
+            qy = nz * ftx - nx * ftz
+            qz = nx * fty - ny * ftx
+            out[0, j] += fx
+            out[1, j] += fy
+            out[2, j] += fz
+            out[3, j] -= aj * qx
+            out[4, j] -= aj * qy
+            out[5, j] -= aj * qz
+            fxi -= fx
+            fyi -= fy
+            fzi -= fz
+            mxi -= ai * qx
+            myi -= ai * qy
+            mzi -= ai * qz
+        out[0, i] += fxi
+        out[1, i] += fyi
+        out[2, i] += fzi
+        out[3, i] += mxi
+        out[4, i] += myi
+        out[5, i] += mzi
+    if track_energy:
+        energy[E_FRICTION] += e_fric
+        energy[E_CONTACT_DAMPING] += e_damp
+
+
+@njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+def sphere_walls(D, dtype, wtype, WL, wc_sphere, wc_wall, WP, KN, KS, MU, COH, dt, beta, out, energy, track_energy,
+                 overlap_limit, bad):
+    """Forces of the sphere–wall candidates.  A wall is an infinite plane through p with
+    unit normal n towards the spheres, translating with velocity v_w (no spin): a
+    sphere of radius r at signed distance h = (x − p)·n overlaps it by U = r − h.  The
+    same law as the pairs with the wall as body i (a_i = 0, ω_i = 0; its normal does not
+    turn, so only the twist carries the shear force).  Reactions are summed on the walls;
+    the work the walls do on the spheres goes to E_WALL_WORK."""
+    e_fric = 0.0
+    e_damp = 0.0
+    e_work = 0.0
+    for k in range(wc_sphere.shape[0]):
+        i = wc_sphere[k]
+        w = wc_wall[k]
+        nx = WL[W_NX, w]
+        ny = WL[W_NY, w]
+        nz = WL[W_NZ, w]
+        ri = D[RADIUS, i]
+        h = (D[X, i] - WL[W_PX, w]) * nx + (D[Y, i] - WL[W_PY, w]) * ny + (D[Z, i] - WL[W_PZ, w]) * nz
+        if h >= ri:
+            WP[k, P_FSX] = 0.0
+            WP[k, P_FSY] = 0.0
+            WP[k, P_FSZ] = 0.0
+            WP[k, P_FN] = 0.0
+            continue
+        u = ri - h
+        ti = dtype[i]
+        tw_ = wtype[w]
+        kn = KN[ti, tw_]
+        ks = KS[ti, tw_]
+        a = ri - 0.5 * u
+        wx = D[WX, i]
+        wy = D[WY, i]
+        wz = D[WZ, i]
+        # sphere contact point velocity v + ω × (−a n), relative to the wall's
+        vx = D[VX, i] - a * (wy * nz - wz * ny) - WL[W_VX, w]
+        vy = D[VY, i] - a * (wz * nx - wx * nz) - WL[W_VY, w]
+        vz = D[VZ, i] - a * (wx * ny - wy * nx) - WL[W_VZ, w]
+        vn = vx * nx + vy * ny + vz * nz
+        vtx = vx - vn * nx
+        vty = vy - vn * ny
+        vtz = vz - vn * nz
+        tw = 0.5 * dt * (wx * nx + wy * ny + wz * nz)
+        fsx, fsy, fsz = shear_update(WP[k, P_FSX], WP[k, P_FSY], WP[k, P_FSZ], 0.0, 0.0, 0.0, tw, nx, ny, nz,
+                                     vtx, vty, vtz, ks, dt)
+        fn = kn * u
+        fsx, fsy, fsz, ftx, fty, ftz, de, sliding = coulomb(fsx, fsy, fsz, MU[ti, tw_] * fn + COH[ti, tw_], ks,
+                                                            vtx, vty, vtz, beta, track_energy)
+        WP[k, P_FSX] = fsx
+        WP[k, P_FSY] = fsy
+        WP[k, P_FSZ] = fsz
+        WP[k, P_FN] = fn
+        fnt = fn - beta * kn * vn
+        if track_energy:
+            e_fric += de
+            e_damp += beta * kn * vn * vn * dt
+            if not sliding:
+                e_damp += beta * ks * (vtx * vtx + vty * vty + vtz * vtz) * dt
+        if u > overlap_limit * ri:
+            bad[0] = -(k + 1)
+        fx = fnt * nx + ftx
+        fy = fnt * ny + fty
+        fz = fnt * nz + ftz
+        out[0, i] += fx
+        out[1, i] += fy
+        out[2, i] += fz
+        out[3, i] -= a * (ny * ftz - nz * fty)
+        out[4, i] -= a * (nz * ftx - nx * ftz)
+        out[5, i] -= a * (nx * fty - ny * ftx)
+        WL[W_FX, w] -= fx
+        WL[W_FY, w] -= fy
+        WL[W_FZ, w] -= fz
+        if track_energy:
+            e_work += (fx * WL[W_VX, w] + fy * WL[W_VY, w] + fz * WL[W_VZ, w]) * dt
+    if track_energy:
+        energy[E_FRICTION] += e_fric
+        energy[E_CONTACT_DAMPING] += e_damp
+        energy[E_WALL_WORK] += e_work

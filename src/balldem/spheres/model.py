@@ -1,0 +1,532 @@
+"""The three-dimensional DEM model: spheres and plane walls in a box, optionally
+periodic (the 3-D sibling of :class:`balldem.Model`, with the same design and names:
+a thin coordinator of the state, the materials, the controls, and the cycle of
+:mod:`balldem.spheres.stepper`).
+
+The physics is the 2-D engine's: Cundall & Strack (1979) linear springs with BALL's
+pair rule (thesis 6.3.2 step 8), the Coulomb limit on the elastic normal force,
+Rayleigh damping as BALL (thesis 8.1.1, appendix B) and optional local damping,
+FRACTION × the critical step, gravity (:mod:`balldem.spheres.contact`,
+:mod:`balldem.spheres.cycle`).  Sphere numbers are 1-based and stable.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from balldem.errors import InputError
+from balldem.model.damping import RayleighDamping, critical_step
+from balldem.model.validate import integer, real
+from balldem.spheres import layout as L
+from balldem.spheres.materials import SphereTypeTable
+from balldem.spheres.neighbours import shift_table
+from balldem.spheres.state import ContactState, SphereArrays
+from balldem.spheres.stepper import Stepper
+from balldem.spheres.walls import PlaneWalls
+
+SPHERE_DTYPE = np.dtype([
+    ("number", "i8"), ("type", "i8"), ("x", "f8"), ("y", "f8"), ("z", "f8"), ("vx", "f8"), ("vy", "f8"),
+    ("vz", "f8"), ("wx", "f8"), ("wy", "f8"), ("wz", "f8"), ("fx", "f8"), ("fy", "f8"), ("fz", "f8"),
+    ("mx", "f8"), ("my", "f8"), ("mz", "f8"), ("radius", "f8"), ("mass", "f8"), ("fix_x", "?"), ("fix_y", "?"),
+    ("fix_z", "?"), ("fix_spin", "?"),
+])
+_ROWS = (("x", L.X), ("y", L.Y), ("z", L.Z), ("vx", L.VX), ("vy", L.VY), ("vz", L.VZ), ("wx", L.WX),
+         ("wy", L.WY), ("wz", L.WZ), ("fx", L.FX), ("fy", L.FY), ("fz", L.FZ), ("mx", L.MX), ("my", L.MY),
+         ("mz", L.MZ), ("radius", L.RADIUS))
+_FIX = (("fix_x", L.FIX_X), ("fix_y", L.FIX_Y), ("fix_z", L.FIX_Z), ("fix_spin", L.FIX_SPIN))
+
+CONTACT_DTYPE = np.dtype([
+    ("sphere1", "i8"), ("sphere2", "i8"), ("x", "f8"), ("y", "f8"), ("z", "f8"), ("dx", "f8"), ("dy", "f8"),
+    ("dz", "f8"), ("nx", "f8"), ("ny", "f8"), ("nz", "f8"), ("overlap", "f8"), ("fn", "f8"), ("fsx", "f8"),
+    ("fsy", "f8"), ("fsz", "f8"), ("sliding", "?"),
+])
+WALL_CONTACT_DTYPE = np.dtype([
+    ("sphere", "i8"), ("wall", "U16"), ("x", "f8"), ("y", "f8"), ("z", "f8"), ("nx", "f8"), ("ny", "f8"),
+    ("nz", "f8"), ("overlap", "f8"), ("fn", "f8"), ("fsx", "f8"), ("fsy", "f8"), ("fsz", "f8"), ("sliding", "?"),
+])
+
+
+def _xyz(name, v, n):
+    """An (n, 3) float array from a 3-vector (the same for all) or n of them."""
+    try:
+        a = np.asarray(v, float)
+    except (TypeError, ValueError):
+        raise InputError(argument=name, reason=f"must be a 3-vector or one per sphere, got {v!r}"[:300]) from None
+    if a.shape == (3,):
+        a = np.broadcast_to(a, (n, 3))
+    if a.shape != (n, 3):
+        raise InputError(argument=name, reason=f"must have shape (3,) or ({n}, 3), got {a.shape}")
+    if not np.isfinite(a).all():
+        raise InputError(argument=name, reason="must be finite")
+    return a
+
+
+class Model:
+    """Spheres and plane walls in the box 0 ≤ x ≤ lx, 0 ≤ y ≤ ly, 0 ≤ z ≤ lz.
+
+    Parameters
+    ----------
+    lx, ly, lz : float
+        The box: spheres are created inside it; a periodic direction wraps at its
+        faces; a bounded, non-periodic one stops a run whose sphere leaves it.
+    periodic : bool or (bool, bool, bool)
+        Periodic directions (a fixed orthorhombic cell, minimum image); each periodic
+        length must exceed 2 (2 r_max + skin).
+    threads : int, optional
+        Force chunks and the most numba threads used (default 2; one thread below
+        ``PARALLEL_MIN_SPHERES`` spheres).  Results are bit-identical for the same
+        ``threads`` on the same machine; another value changes the order of summation.
+    skin : float, optional
+        Verlet skin (default a quarter of the smallest radius at the first cycle).
+    overlap_limit : float
+        A run stops when an overlap exceeds this fraction of the smaller radius.
+    bounded : bool
+        Whether the non-periodic faces of the box bound the centres while cycling.
+    """
+
+    DEFAULT_THREADS = 2
+    PARALLEL_MIN_SPHERES = 2_000
+
+    def __init__(self, lx, ly, lz, periodic=False, threads=None, *, skin=None, overlap_limit=0.5, bounded=True):
+        self.lx = real("lx", lx, positive=True)
+        self.ly = real("ly", ly, positive=True)
+        self.lz = real("lz", lz, positive=True)
+        if isinstance(periodic, (bool, np.bool_)):
+            periodic = (bool(periodic),) * 3
+        try:
+            flags = tuple(periodic)
+        except TypeError:
+            flags = ()
+        if len(flags) != 3 or not all(isinstance(f, (bool, np.bool_)) for f in flags):
+            raise InputError(argument="periodic", reason=f"must be True, False or three of them, got {periodic!r}")
+        self.periodic = tuple(bool(f) for f in flags)
+        self.threads = self.DEFAULT_THREADS if threads is None else integer("threads", threads, minimum=1)
+        self.skin = None if skin is None else real("skin", skin, positive=True)
+        self.overlap_limit = real("overlap_limit", overlap_limit, positive=True)
+        if not isinstance(bounded, (bool, np.bool_)):
+            raise InputError(argument="bounded", reason=f"must be True or False, got {bounded!r}")
+        self.bounded = bool(bounded)
+        self.state = SphereArrays()
+        self.contacts_state = ContactState()
+        self.walls_table = PlaneWalls()
+        self.types = SphereTypeTable()
+        self._stepper = Stepper(self)
+        self._fraction = 0.1
+        self._damping = RayleighDamping()
+        self._local_damping = 0.0
+        self._gravity = (0.0, 0.0, 0.0)
+        self.cycles = 0
+        self._time_base = 0.0
+        self._cycles_at_base = 0
+        self._dt_base = None
+        self.track_energy = False
+        self._energy = np.zeros((self.threads, L.NENERGY))
+        self._info = np.zeros(2)
+        self.shift = shift_table(self.periodic_lengths)
+
+    # ------------------------------------------------------------------ geometry
+    @property
+    def n(self):
+        return self.state.n
+
+    @property
+    def periodic_lengths(self):
+        """(3,) the periodic lengths, 0 in a direction that is not periodic."""
+        return np.array([L_ if p else 0.0 for L_, p in zip((self.lx, self.ly, self.lz), self.periodic)])
+
+    @property
+    def volume(self):
+        return self.lx * self.ly * self.lz
+
+    @property
+    def bounds(self):
+        """(lo, hi): the box the centres must stay in while cycling (±1e300: none)."""
+        lo = np.full(3, -1e300)
+        hi = np.full(3, 1e300)
+        if self.bounded:
+            for a, (length, p) in enumerate(zip((self.lx, self.ly, self.lz), self.periodic)):
+                if not p:
+                    lo[a], hi[a] = 0.0, length
+        return lo, hi
+
+    def check_periodic_room(self):
+        lengths = self.periodic_lengths
+        if not lengths.any():
+            return
+        reach = 2.0 * float(self.state.row(L.RADIUS).max()) + self.skin_length()
+        for name, length in zip("xyz", lengths):
+            if length > 0.0 and not length > 2.0 * reach:
+                raise InputError(argument=f"l{name}", reason=f"(periodic) must exceed twice the reach 2 r_max + "
+                                 f"skin = {reach:.6g} of the neighbour search, got {length}")
+
+    # ------------------------------------------------------------------ materials
+    def set_type(self, type, radius=None, density=None, normal_stiffness=None, shear_stiffness=None,
+                 friction=None, cohesion=None):
+        """Define or change a sphere/wall type (BALL's RADIUS, DENSITY (mass per unit
+        volume here), NORMALSTIFFNESS, SHEARSTIFFNESS, FRICTION, COHESION)."""
+        type, values = self.types.check(type, radius=radius, density=density, normal_stiffness=normal_stiffness,
+                                        shear_stiffness=shear_stiffness, friction=friction, cohesion=cohesion)
+        self.types.set(type, **values)
+        s = self.state
+        if s.n:
+            mask = s.type_number[:s.n] == type
+            if mask.any():
+                if "radius" in values:
+                    s.D[L.RADIUS, :s.n][mask] = values["radius"]
+                    self.contacts_state.stale = True
+                self._refresh_mass(mask)
+
+    def _refresh_mass(self, mask):
+        s = self.state
+        numbers = s.type_number[:s.n]
+        for number in np.unique(numbers[mask]):
+            t = self.types.get(number)
+            if t.density is None or t.radius is None:
+                continue
+            m, inertia = self.types.mass_and_inertia(number)
+            sel = mask & (numbers == number)
+            s.D[L.INV_MASS, :s.n][sel] = 1.0 / m
+            s.D[L.INV_INERTIA, :s.n][sel] = 1.0 / inertia
+
+    # ------------------------------------------------------------------ spheres
+    def create_spheres(self, x, y, z, type):
+        """Create spheres of one type at the given centres (inside the box); returns
+        their numbers (1-based, stable)."""
+        try:
+            x, y, z = (np.atleast_1d(np.asarray(a, float)) for a in (x, y, z))
+        except (TypeError, ValueError):
+            raise InputError(f"x, y and z must be sequences of real numbers, got {x!r}, {y!r}, {z!r}"[:300]) \
+                from None
+        if not (x.shape == y.shape == z.shape) or x.ndim != 1:
+            raise InputError(f"x, y and z must be equal-length sequences, got shapes {x.shape}, {y.shape}, "
+                             f"{z.shape}")
+        r = self.types.require(type, "radius", what="sphere").radius
+        for name, a, length in (("x", x, self.lx), ("y", y, self.ly), ("z", z, self.lz)):
+            bad = ~np.isfinite(a) | (a < 0) | (a > length)
+            if bad.any():
+                k = int(np.argmax(bad))
+                raise InputError(argument=name, reason=f"of sphere {k} (of those given) must lie in the box "
+                                 f"0 ≤ {name} ≤ {length}, got {float(a[k])!r}")
+        s = self.state
+        sl = s.append(x, y, z, r, int(type))
+        mask = np.zeros(s.n, bool)
+        mask[sl] = True
+        self._refresh_mass(mask)
+        self.contacts_state.stale = True
+        return np.arange(sl.start + 1, sl.stop + 1)
+
+    def _all_or(self, spheres):
+        if spheres is None:
+            return self.state.slot[:self.n]
+        return self.state.slots_of(spheres)
+
+    def set_velocities(self, velocity=None, spin=None, spheres=None):
+        """Set the velocity and/or spin (3-vectors, one for all or one per sphere) of
+        ``spheres`` (numbers; default all, in number order).  Velocities are those of
+        the half step (central differences)."""
+        slots = self._all_or(spheres)
+        v = None if velocity is None else _xyz("velocity", velocity, slots.size)
+        w = None if spin is None else _xyz("spin", spin, slots.size)
+        D = self.state.D
+        if v is not None:
+            D[L.VX, slots], D[L.VY, slots], D[L.VZ, slots] = v.T
+        if w is not None:
+            D[L.WX, slots], D[L.WY, slots], D[L.WZ, slots] = w.T
+
+    def apply_force(self, spheres, force):
+        """A constant external force on each of ``spheres``, every cycle until changed."""
+        slots = self.state.slots_of(spheres)
+        f = _xyz("force", force, slots.size)
+        D = self.state.D
+        D[L.AFX, slots], D[L.AFY, slots], D[L.AFZ, slots] = f.T
+
+    def fix(self, spheres, x=False, y=False, z=False, spin=False):
+        """Hold the given velocity components and/or the spin of ``spheres`` at zero."""
+        slots = self.state.slots_of(spheres)
+        bits = (L.FIX_X if x else 0) | (L.FIX_Y if y else 0) | (L.FIX_Z if z else 0) | (L.FIX_SPIN if spin else 0)
+        self.state.fix[slots] |= bits
+
+    def free(self, spheres, x=True, y=True, z=True, spin=True):
+        slots = self.state.slots_of(spheres)
+        bits = (L.FIX_X if x else 0) | (L.FIX_Y if y else 0) | (L.FIX_Z if z else 0) | (L.FIX_SPIN if spin else 0)
+        self.state.fix[slots] &= ~bits
+
+    # ------------------------------------------------------------------ walls
+    def define_wall(self, name, point, normal, velocity=(0.0, 0.0, 0.0), type=1):
+        """A plane wall through ``point`` with unit ``normal`` towards the spheres,
+        translating with ``velocity``, its contacts using ``type``'s stiffnesses and
+        friction (:mod:`balldem.spheres.walls`).  Returns its index."""
+        k = self.walls_table.define(name, point, normal, velocity, type)
+        self.contacts_state.stale = True
+        return k
+
+    def set_wall_velocity(self, name, velocity):
+        self.walls_table.set_velocity(name, velocity)
+
+    # ------------------------------------------------------------------ controls
+    @property
+    def fraction(self):
+        """BALL's FRACTION: the time step as a fraction of the critical step."""
+        return self._fraction
+
+    @fraction.setter
+    def fraction(self, value):
+        value = real("fraction", value, positive=True)
+        if value > 1.0:
+            raise InputError(argument="fraction", reason=f"must not exceed 1 (a fraction of the critical step), "
+                                                         f"got {value}")
+        self._fraction = value
+
+    @property
+    def gravity(self):
+        return self._gravity
+
+    @gravity.setter
+    def gravity(self, value):
+        try:
+            gx, gy, gz = value
+        except (TypeError, ValueError):
+            raise InputError(argument="gravity", reason=f"must be three numbers (gx, gy, gz), got {value!r}") \
+                from None
+        self._gravity = (real("gx", gx), real("gy", gy), real("gz", gz))
+
+    def set_gravity(self, gx=None, gy=None, gz=None):
+        g = self._gravity
+        self.gravity = (g[0] if gx is None else gx, g[1] if gy is None else gy, g[2] if gz is None else gz)
+
+    def set_damping(self, lmin, fmin, im=0, ik=0):
+        """BALL's DAMPING LMIN FMIN IM IK: Rayleigh damping (:mod:`balldem.model.damping`)."""
+        self._damping = RayleighDamping.from_ball(lmin, fmin, im, ik)
+
+    def set_rayleigh(self, alpha=0.0, beta=0.0):
+        """Rayleigh damping given directly by α (1/time, mass-proportional) and β (time,
+        stiffness-proportional): λ_min = √(αβ), ω_min = √(α/β) in BALL's terms; either 0
+        switches its part off (IM or IK = 1)."""
+        alpha = real("alpha", alpha, nonnegative=True)
+        beta = real("beta", beta, nonnegative=True)
+        import math
+
+        if alpha > 0 and beta > 0:
+            lmin, omega = math.sqrt(alpha * beta), math.sqrt(alpha / beta)
+            d = RayleighDamping(lmin, omega / (2 * math.pi), 0, 0)
+        elif alpha > 0:  # λ_min ω_min = α with IK = 1
+            d = RayleighDamping(alpha / (2 * math.pi), 1.0, 0, 1)
+        elif beta > 0:  # λ_min / ω_min = β with IM = 1
+            d = RayleighDamping(beta * 2 * math.pi, 1.0, 1, 0)
+        else:
+            d = RayleighDamping()
+        self._damping = d
+
+    @property
+    def damping(self):
+        return self._damping
+
+    @property
+    def local_damping(self):
+        return self._local_damping
+
+    def set_local_damping(self, coefficient):
+        """Local non-viscous damping (Cundall 1987): each force and moment component is
+        reduced by coefficient·|F| against the velocity."""
+        c = real("coefficient", coefficient, nonnegative=True)
+        if c >= 1.0:
+            raise InputError(argument="coefficient", reason=f"(local damping) must be below 1, got {c}")
+        self._local_damping = c
+
+    # ------------------------------------------------------------------ time step
+    @property
+    def critical_timestep(self):
+        """min over the sphere types in use of 2√(m/k_max), reduced for the damping
+        (:func:`balldem.model.damping.critical_step`, Cundall & Strack 1979)."""
+        used = np.unique(self.state.type_number[:self.n]).tolist()
+        if not used:
+            raise InputError("there are no spheres, so there is no time step")
+        return critical_step(self.types, used, self._damping)
+
+    @property
+    def timestep(self):
+        """The step used: FRACTION × the critical step."""
+        return self._fraction * self.critical_timestep
+
+    @property
+    def time(self):
+        if self._dt_base is None:
+            return self._time_base
+        return self._time_base + (self.cycles - self._cycles_at_base) * self._dt_base
+
+    def skin_length(self):
+        if self.skin is None:
+            self.skin = 0.25 * float(self.state.row(L.RADIUS).min())
+        return self.skin
+
+    @property
+    def energy_accumulators(self):
+        """(threads, NENERGY) friction, contact damping, global damping, wall work."""
+        if self._energy.shape[0] != self.threads:
+            self._energy = np.zeros((self.threads, L.NENERGY))
+        return self._energy
+
+    @property
+    def rebuilds(self):
+        return self.contacts_state.rebuilds
+
+    @property
+    def nbytes(self):
+        """Bytes of the arrays that grow with the packing (spheres, lists, buffers)."""
+        s, c = self.state, self.contacts_state
+        arrays = [s.D, s.type_number, s.type_index, s.fix, s.order, s.slot, c.start, c.pj, c.img, c.P]
+        if self._stepper.F is not None:
+            arrays.append(self._stepper.F)
+        return int(sum(a.nbytes for a in arrays))
+
+    # ------------------------------------------------------------------ cycling
+    def cycle(self, n):
+        """Run ``n`` calculation cycles (BALL's CYCLE N)."""
+        n = integer("n", n, minimum=0)
+        if n == 0:
+            return
+        self.prepare()
+        dt = self.timestep
+        if dt != self._dt_base:
+            self._time_base = self.time
+            self._cycles_at_base = self.cycles
+            self._dt_base = dt
+        numba.set_num_threads(self._threads_to_use())
+        self._stepper.run(n, dt)
+
+    def prepare(self):
+        self._stepper.prepare()
+
+    def _threads_to_use(self):
+        if self.n < self.PARALLEL_MIN_SPHERES:
+            return 1
+        return max(1, min(self.threads, numba.config.NUMBA_NUM_THREADS))
+
+    # ------------------------------------------------------------------ views
+    @property
+    def spheres(self):
+        """Snapshot of the spheres in number order (fields: number, type, x, y, z, vx,
+        vy, vz, wx, wy, wz (spin), fx, fy, fz, mx, my, mz (out-of-balance force and
+        moment of the last cycle), radius, mass, fix_x, fix_y, fix_z, fix_spin)."""
+        s = self.state
+        slots = s.slot[:s.n]
+        out = np.zeros(s.n, SPHERE_DTYPE)
+        out["number"] = np.arange(1, s.n + 1)
+        out["type"] = s.type_number[slots]
+        for name, row in _ROWS:
+            out[name] = s.D[row, slots]
+        inv = s.D[L.INV_MASS, slots]
+        out["mass"] = np.where(inv > 0, 1.0 / np.where(inv > 0, inv, 1.0), 0.0)
+        for name, bit in _FIX:
+            out[name] = (s.fix[slots] & bit) != 0
+        return out
+
+    def _ensure_lists(self):
+        if self.n and not self.contacts_state.current_for(self.n):
+            self.prepare()
+
+    def contact_count(self):
+        """(sphere–sphere, sphere–wall) contacts: those whose stored normal force (of
+        the last cycle) is positive."""
+        self._ensure_lists()
+        c = self.contacts_state
+        return int(np.count_nonzero(c.P[:, L.P_FN] > 0)), int(np.count_nonzero(c.wall_P[:, L.P_FN] > 0))
+
+    def _sliding(self, P, ti, tj):
+        _, _, MU, COH = self.types.pair_tables()
+        fs = np.sqrt((P[:, :3] ** 2).sum(axis=1))
+        return fs >= MU[ti, tj] * P[:, L.P_FN] + COH[ti, tj] - 1e-12 * np.maximum(fs, 1.0)
+
+    @property
+    def contacts(self):
+        """Snapshot of the sphere–sphere contacts carrying force (fields: sphere1,
+        sphere2, x, y, z (contact point), dx, dy, dz (branch vector from sphere1's centre
+        to sphere2's, nearest image), nx, ny, nz (unit normal from sphere1 to sphere2),
+        overlap, fn (elastic normal force), fsx, fsy, fsz (shear force on sphere2),
+        sliding)."""
+        self._ensure_lists()
+        s, c = self.state, self.contacts_state
+        live = np.nonzero(c.P[:, L.P_FN] > 0)[0]
+        i = np.repeat(np.arange(s.n), np.diff(c.start))[live]
+        j = c.pj[live].astype(np.int64)
+        D = s.D
+        d = np.stack([D[L.X + a, j] + self.shift[c.img[live], a] - D[L.X + a, i] for a in range(3)], axis=1)
+        dist = np.sqrt((d ** 2).sum(axis=1))
+        nrm = d / dist[:, None]
+        u = D[L.RADIUS, i] + D[L.RADIUS, j] - dist
+        ai = D[L.RADIUS, i] - 0.5 * u
+        a_, b_ = s.order[i] + 1, s.order[j] + 1
+        flip = a_ > b_  # reported with sphere1 < sphere2: the force on the other one
+        sign = np.where(flip, -1.0, 1.0)
+        P = c.P[live]
+        out = np.zeros(live.size, CONTACT_DTYPE)
+        out["sphere1"] = np.minimum(a_, b_)
+        out["sphere2"] = np.maximum(a_, b_)
+        cp = np.stack([D[L.X + a, i] for a in range(3)], axis=1) + ai[:, None] * nrm
+        for a, ax in enumerate("xyz"):
+            out[ax] = cp[:, a]
+            out["d" + ax] = sign * d[:, a]
+            out["n" + ax] = sign * nrm[:, a]
+            out["fs" + ax] = sign * P[:, a]
+        out["overlap"] = u
+        out["fn"] = P[:, L.P_FN]
+        ti, tj = s.type_index[i], s.type_index[j]
+        out["sliding"] = self._sliding(P, ti, tj)
+        return out[np.lexsort((out["sphere2"], out["sphere1"]))]
+
+    @property
+    def wall_contacts(self):
+        """Snapshot of the sphere–wall contacts carrying force (fields: sphere, wall, x,
+        y, z (contact point), nx, ny, nz (the wall's normal), overlap, fn, fsx, fsy, fsz
+        (shear force on the sphere), sliding)."""
+        self._ensure_lists()
+        s, c, W = self.state, self.contacts_state, self.walls_table.data
+        live = np.nonzero(c.wall_P[:, L.P_FN] > 0)[0]
+        i = c.wall_sphere[live].astype(np.int64)
+        w = c.wall_index[live].astype(np.int64)
+        out = np.zeros(live.size, WALL_CONTACT_DTYPE)
+        out["sphere"] = s.order[i] + 1
+        out["wall"] = np.array(self.walls_table.names, dtype="U16")[w] if live.size else []
+        nrm = np.stack([W[L.W_NX + a, w] for a in range(3)], axis=1)
+        h = sum((s.D[L.X + a, i] - W[L.W_PX + a, w]) * nrm[:, a] for a in range(3))
+        u = s.D[L.RADIUS, i] - h
+        P = c.wall_P[live]
+        for a, ax in enumerate("xyz"):
+            out[ax] = s.D[L.X + a, i] - (s.D[L.RADIUS, i] - 0.5 * u) * nrm[:, a]
+            out["n" + ax] = nrm[:, a]
+            out["fs" + ax] = P[:, a]
+        out["overlap"] = u
+        out["fn"] = P[:, L.P_FN]
+        wt = self._stepper.wall_types[w] if self._stepper.wall_types.size else w.astype(np.int32)
+        out["sliding"] = self._sliding(P, s.type_index[i], wt)
+        return out
+
+    @property
+    def walls(self):
+        """Snapshot of the walls (name, point, normal, velocity, type, force on it)."""
+        return self.walls_table.records()
+
+    # ------------------------------------------------------------------ output and state
+    def write_vtk(self, path, **options):
+        """Spheres, contacts and walls for ParaView (:func:`balldem.spheres.vtk.write_sphere_vtk`)."""
+        from balldem.spheres.vtk import write_sphere_vtk
+
+        return write_sphere_vtk(self, path, **options)
+
+    def save(self, path):
+        """Write an exact checkpoint, atomically (:mod:`balldem.spheres.checkpoint`)."""
+        from balldem.spheres.checkpoint import save_checkpoint
+
+        save_checkpoint(self, path)
+
+    @classmethod
+    def load(cls, path):
+        """A model continuing bit-identically from the checkpoint ``path``."""
+        from balldem.spheres.checkpoint import load_checkpoint
+
+        return load_checkpoint(path, cls)
+
+    def __repr__(self):
+        return (f"spheres.Model({self.lx} x {self.ly} x {self.lz}, periodic={self.periodic}, {self.n} spheres, "
+                f"{len(self.walls_table)} walls, cycle {self.cycles})")
