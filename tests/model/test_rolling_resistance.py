@@ -207,7 +207,7 @@ def test_energy_guard_counts_the_rolling_springs():
     d, c = s.discs, s.contacts
     wt = m._stepper.wall_type_index()
     assert c.pmr.size and np.any(c.pmr != 0)
-    ke, se, *_ = energy_state(d.n, d.D, d.type_index, c.start, c.pj, c.pfs, s.walls.data, c.wall_disc,
+    ke, se, *_ = energy_state(d.n, d.D, d.type_index, c.start, c.pj, c.image, m.cell.h, c.pfs, s.walls.data, c.wall_disc,
                               c.wall_index, c.wall_fs, wt, t.kn, t.ks)
     KN, KS, _, _ = m.types.pair_tables()
     p, w = c.pairs(), c.wall_contacts()

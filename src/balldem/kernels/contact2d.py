@@ -91,14 +91,28 @@ def contact_law(u, vn, vs, fs_old, kn, ks, mu, coh, dt, beta, track_energy):
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def disc_pairs_range(i0, i1, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH,
-                     dt, beta, out, energy, track_energy, overlap_limit, bad):
+                     dt, beta, out, energy, track_energy, overlap_limit, bad, image, h, L, csum):
     """Forces of the neighbour pairs of discs i0 ≤ i < i1 (half list, i < j).
 
     ``bad[0]`` receives 1 + the pair index whose overlap exceeds
     ``overlap_limit`` × the smaller radius (instability guard).
+
+    In a periodic cell (``image`` of shape (2, pairs); (2, 0) otherwise) the branch
+    vector is d = x_j + h·k − x_i, the relative velocity gains the mean field L·d
+    (velocities are fluctuations, :mod:`balldem.kernels.cell2d`), and ``csum``
+    receives the Love–Weber sums Σ d_a f_b of the elastic forces and the affine
+    stiffness sums of the cell controller (:func:`balldem.kernels.cell2d.cell_control`).
     """
     e_fric = 0.0
     e_damp = 0.0
+    periodic = image.shape[1] > 0
+    sxx = 0.0
+    sxy = 0.0
+    syx = 0.0
+    syy = 0.0
+    kxx = 0.0
+    kyy = 0.0
+    kxy = 0.0
     for i in range(i0, i1):
         k0 = start[i]
         k1 = start[i + 1]
@@ -118,6 +132,11 @@ def disc_pairs_range(i0, i1, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH,
             j = pj[k]
             dx = D[X, j] - xi
             dy = D[Y, j] - yi
+            if periodic:
+                kx = image[0, k]
+                ky = image[1, k]
+                dx += h[0, 0] * kx + h[0, 1] * ky
+                dy += h[1, 0] * kx + h[1, 1] * ky
             rj = D[RADIUS, j]
             rs = ri + rj
             d2 = dx * dx + dy * dy
@@ -136,6 +155,9 @@ def disc_pairs_range(i0, i1, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH,
             aj = rj - 0.5 * u
             dvx = D[VX, j] - vxi
             dvy = D[VY, j] - vyi
+            if periodic:
+                dvx += L[0, 0] * dx + L[0, 1] * dy
+                dvy += L[1, 0] * dx + L[1, 1] * dy
             vn = dvx * nx + dvy * ny
             vs = -dvx * ny + dvy * nx - D[SPIN, j] * aj - wi * ai
             fn, fs, fnt, fst, de_fric, de_damp = contact_law(
@@ -146,6 +168,20 @@ def disc_pairs_range(i0, i1, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH,
             e_damp += de_damp
             if u > overlap_limit * min(ri, rj):
                 bad[0] = k + 1
+            if periodic:
+                # the elastic force (as the measurements use) and the affine stiffness
+                # k_n a_n² + k_s a_t² per component (a = n·E·d, t·E·d; ½ for xy)
+                ex = fn * nx - fs * ny
+                ey = fn * ny + fs * nx
+                sxx += dx * ex
+                sxy += dx * ey
+                syx += dy * ex
+                syy += dy * ey
+                kxx += (kn * nx * nx + ks * ny * ny) * dx * dx
+                kyy += (kn * ny * ny + ks * nx * nx) * dy * dy
+                an = nx * dy + ny * dx
+                at = -ny * dy + nx * dx
+                kxy += 0.5 * (kn * an * an + ks * at * at)
             # force on j = fnt n + fst t ; on i the opposite
             fx = fnt * nx - fst * ny
             fy = fnt * ny + fst * nx
@@ -158,6 +194,14 @@ def disc_pairs_range(i0, i1, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH,
         out[0, i] += fxi
         out[1, i] += fyi
         out[2, i] += mi
+    if periodic:
+        csum[0] += sxx
+        csum[1] += sxy
+        csum[2] += syx
+        csum[3] += syy
+        csum[4] += kxx
+        csum[5] += kyy
+        csum[6] += kxy
     if track_energy:
         energy[E_FRICTION] += e_fric
         energy[E_CONTACT_DAMPING] += e_damp

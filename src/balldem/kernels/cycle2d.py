@@ -40,6 +40,7 @@ import numpy as np
 from numba import njit, prange
 
 from balldem.kernels.boundary2d import boundary_forces
+from balldem.kernels.cell2d import affine_since_build, cell_control
 from balldem.kernels.contact2d import disc_pairs_range, disc_walls, rolling_pairs_range, rolling_walls
 from balldem.kernels.history2d import history_row
 from balldem.kernels.servo2d import servo_update
@@ -49,6 +50,7 @@ from balldem.kernels.layout import (
     APPLIED_MOMENT,
     BOUNDARY_COLLAPSED,
     E_APPLIED_WORK,
+    E_CELL_WORK,
     E_GLOBAL_DAMPING,
     E_GRAVITY_WORK,
     FIX_SPIN,
@@ -92,12 +94,15 @@ from balldem.kernels.layout import (
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy,
-                  energy, track_energy, xmin, xmax, ymin, ymax):
+                  energy, track_energy, xmin, xmax, ymin, ymax, periodic, Lc):
     """Central-difference update of discs i0 ≤ i < i1; returns the largest squared
     displacement since the last neighbour build, or −1 − i at a non-finite value of
     disc i (the update stops there), the energy terms, and the first disc whose new
     centre lies outside the working space xmin ≤ x ≤ xmax, ymin ≤ y ≤ ymax (−1: none;
-    the update goes on, so the cycle completes)."""
+    the update goes on, so the cycle completes).  In a periodic cell (``periodic``)
+    the velocities are fluctuations and the discs also follow the cell's mean field,
+    x ← x + (u + L·x)Δt, their reference positions with them (so that the rebuild
+    test sees the fluctuations alone; :mod:`balldem.kernels.cell2d`)."""
     dmax = 0.0
     outside = -1
     e_glob = 0.0
@@ -141,6 +146,15 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
         D[SPIN, i] = nw
         x = D[X, i] + nvx * dt
         y = D[Y, i] + nvy * dt
+        if periodic:
+            xo = D[X, i]
+            yo = D[Y, i]
+            x += (Lc[0, 0] * xo + Lc[0, 1] * yo) * dt
+            y += (Lc[1, 0] * xo + Lc[1, 1] * yo) * dt
+            xr = D[X_REF, i]
+            yr = D[Y_REF, i]
+            D[X_REF, i] = xr + (Lc[0, 0] * xr + Lc[0, 1] * yr) * dt
+            D[Y_REF, i] = yr + (Lc[1, 0] * xr + Lc[1, 1] * yr) * dt
         D[X, i] = x
         D[Y, i] = y
         D[ROT, i] += nw * dt
@@ -171,7 +185,7 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
 
 
 @njit(cache=True, parallel=True, boundscheck=False, error_model="numpy")
-def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary, servo, motion, work, hist):
+def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary, servo, cell, motion, work, hist):
     """Run up to ``ncycles`` cycles.  Returns (cycles done, status).
 
     The arguments are bundles (NamedTuples) owned by the model's components:
@@ -181,6 +195,8 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
     rolling flag), ``boundary`` (the
     stress-boundary controller, :class:`balldem.model.boundary.StressBoundaryKernel`),
     ``servo`` (the servo-wall controller, :class:`balldem.model.servo.ServoKernel`),
+    ``cell`` (the periodic cell and its mixed controller,
+    :class:`balldem.model.cell.CellKernel`; inactive outside a periodic model),
     ``motion`` (Δt, damping, gravity, skin, overlap limit, energy tracking) and
     ``work`` (per-thread force buffers, energy accumulators, ``info``).
 
@@ -248,7 +264,7 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
         for t in prange(nt):
             disc_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.fs, pairs.fn,
                              KN, KS, MU, COH, dt, motion.beta, F[t], energy[t], track_energy,
-                             motion.overlap_limit, bad[t:t + 1])
+                             motion.overlap_limit, bad[t:t + 1], pairs.image, cell.h, cell.vel, cell.sums[t])
             if materials.rolling:
                 rolling_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.fn,
                                     pairs.mr, materials.kr, KS, materials.mur, dt, F[t], energy[t], track_energy)
@@ -259,12 +275,19 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
         if materials.rolling and wall_contacts.disc.shape[0] > 0:
             rolling_walls(D, dtype, walls.type_index, WL, wall_contacts.disc, wall_contacts.wall, wall_contacts.fn,
                           wall_contacts.mr, materials.kr, KS, materials.mur, dt, F[0], energy[0], track_energy)
+        # the periodic cell's controller: L of the coming step from this cycle's stress
+        if cell.active:
+            wcell = cell_control(cell, nt, dt)
+            guard[0] += wcell
+            if track_energy:
+                energy[0, E_CELL_WORK] += wcell
         # 3. motion of the discs
         for t in prange(nt):
             i0 = (t * n) // nt
             i1 = ((t + 1) * n) // nt
             r = _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, motion.local_damping, motion.gx, motion.gy,
-                              energy[t], track_energy, motion.xmin, motion.xmax, motion.ymin, motion.ymax)
+                              energy[t], track_energy, motion.xmin, motion.xmax, motion.ymin, motion.ymax,
+                              cell.active, cell.vel)
             dmax[t] = r[0]
             eg[t, 0] = r[1]
             eg[t, 1] = r[2]
@@ -305,7 +328,7 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
         guard[0] += wwork
         # 5. the compiled history writer
         if hist.rows.shape[0] > 0:
-            history_row(n, D, pairs.start, pairs.pj, pairs.fs, pairs.fn, wall_contacts.disc, wall_contacts.wall,
+            history_row(n, D, pairs.start, pairs.pj, pairs.image, cell.h, pairs.fs, pairs.fn, wall_contacts.disc, wall_contacts.wall,
                         wall_contacts.fs, wall_contacts.fn, WL, sides, boundary.side_start, boundary.side_axis,
                         shares, boundary.platens, boundary.platen_inset, boundary.has_box, hist.weight,
                         hist.rows[cyc])
@@ -319,5 +342,7 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
                 out_info[0] = outside[t]
                 return cyc + 1, OUTSIDE
         if 2.0 * dm > motion.skin or dm + wmax > motion.skin:
+            return cyc + 1, NEEDS_REBUILD
+        if cell.active and 2.0 * dm + affine_since_build(cell) > motion.skin:
             return cyc + 1, NEEDS_REBUILD
     return ncycles, OK

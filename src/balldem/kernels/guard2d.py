@@ -10,7 +10,7 @@ from balldem.kernels.layout import (
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy")
-def energy_state(n, D, type_index, start, pj, pfs, WL, wc_disc, wc_wall, wc_fs, wall_type, KN, KS):
+def energy_state(n, D, type_index, start, pj, image, h, pfs, WL, wc_disc, wc_wall, wc_fs, wall_type, KN, KS):
     """Returns (kinetic, strain, Σ m x, Σ m y, Σ applied force·position + moment·rotation).
 
     Kinetic: Σ ½ m v² + ½ I ω² with the velocities of the last half step.  Strain:
@@ -18,7 +18,9 @@ def energy_state(n, D, type_index, start, pj, pfs, WL, wc_disc, wc_wall, wc_fs, 
     from the shear forces carried, F_s²/(2 k_s), over the listed disc pairs and
     disc–wall candidates that overlap now.  The two sums over positions give the
     work of gravity and of the (constant) applied loads between two passes exactly:
-    g·Δ(Σ m x) and Δ(Σ F·x + M·θ)."""
+    g·Δ(Σ m x) and Δ(Σ F·x + M·θ).  In a periodic cell a pair's branch reaches the
+    image of j (``image``, see :mod:`balldem.kernels.cell2d`)."""
+    periodic = image.shape[1] > 0
     ke = 0.0
     mx = 0.0
     my = 0.0
@@ -44,6 +46,9 @@ def energy_state(n, D, type_index, start, pj, pfs, WL, wc_disc, wc_wall, wc_fs, 
             j = pj[k]
             dx = D[X, j] - xi
             dy = D[Y, j] - yi
+            if periodic:
+                dx += h[0, 0] * image[0, k] + h[0, 1] * image[1, k]
+                dy += h[1, 0] * image[0, k] + h[1, 1] * image[1, k]
             rs = ri + D[RADIUS, j]
             d2 = dx * dx + dy * dy
             if d2 >= rs * rs:

@@ -31,11 +31,11 @@ WALL_COLUMNS = ("fx", "fy", "xc", "yc")
 
 
 @njit(cache=True)
-def history_row(n, D, start, pj, pfs, pfn, wc_disc, wc_wall, wc_fs, wc_fn, WL,
+def history_row(n, D, start, pj, image, h, pfs, pfn, wc_disc, wc_wall, wc_fs, wc_fn, WL,
                 sides, side_start, side_axis, shares, platens, platen_inset, has_box, weight, row):
     # one pass over the pairs: their sums alone (9–12) before the walls join them (2–5)
     s = np.zeros((2, 2))
-    ndd, wxx, wyy = pair_stress_sum(n, D, start, pj, pfs, pfn, weight, s)
+    ndd, wxx, wyy = pair_stress_sum(n, D, start, pj, image, h, pfs, pfn, weight, s)
     pxx = s[0, 0]
     pyy = s[1, 1]
     ndw = wall_stress_sum(D, wc_disc, wc_wall, wc_fs, wc_fn, WL, s)

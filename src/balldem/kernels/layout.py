@@ -23,7 +23,7 @@ W_XC, W_YC, W_ANGLE, W_H1, W_H2, W_VX, W_VY, W_SPIN, W_FX, W_FY, W_MOMENT, W_XC_
 NWALL_FIELDS = 14
 
 # Energy accumulators (per thread), see measure.energy for their meaning.
-E_FRICTION, E_CONTACT_DAMPING, E_GLOBAL_DAMPING, E_WALL_WORK, E_APPLIED_WORK, E_GRAVITY_WORK, E_ROLLING = range(7)
+E_FRICTION, E_CONTACT_DAMPING, E_GLOBAL_DAMPING, E_WALL_WORK, E_APPLIED_WORK, E_GRAVITY_WORK, E_ROLLING, E_CELL_WORK = range(8)
 NENERGY = 8
 
 # Status codes returned by the cycle driver.

@@ -8,17 +8,19 @@ from balldem.kernels.layout import RADIUS, X, Y
 
 
 @njit(cache=True)
-def pair_stress_sum(n, D, start, pj, pfs, pfn, weight, s):
+def pair_stress_sum(n, D, start, pj, image, h, pfs, pfn, weight, s):
     """Adds to ``s`` (2×2) Σ l_i f_j over the disc pairs carrying force (thesis eq. 4.13 /
     8.3, unit thickness; l the branch vector from centre i to centre j, f the force on
     j; elastic forces only).  ``weight`` (one per disc slot, or empty): also the sums
     Σ l_x f_x, Σ l_y f_y with each pair weighted by ½(w_i + w_j), the particle-stress
-    average of the weighted discs (Bagi 1996).  Returns (pairs with a positive normal
-    force, weighted xx, weighted yy)."""
+    average of the weighted discs (Bagi 1996).  In a periodic cell (``image`` of shape
+    (2, pairs); (2, 0) otherwise) l reaches the image of j, x_j + h·k − x_i.  Returns
+    (pairs with a positive normal force, weighted xx, weighted yy)."""
     ndd = 0
     wxx = 0.0
     wyy = 0.0
     weighted = weight.shape[0] >= n
+    periodic = image.shape[1] > 0
     for i in range(n):
         for k in range(start[i], start[i + 1]):
             fn = pfn[k]
@@ -28,6 +30,9 @@ def pair_stress_sum(n, D, start, pj, pfs, pfn, weight, s):
             j = pj[k]
             dx = D[X, j] - D[X, i]
             dy = D[Y, j] - D[Y, i]
+            if periodic:
+                dx += h[0, 0] * image[0, k] + h[0, 1] * image[1, k]
+                dy += h[1, 0] * image[0, k] + h[1, 1] * image[1, k]
             d = np.sqrt(dx * dx + dy * dy)
             nx = dx / d
             ny = dy / d
@@ -79,13 +84,13 @@ def wall_stress_sum(D, wc_disc, wc_wall, wc_fs, wc_fn, WL, s):
 
 
 @njit(cache=True)
-def contact_stress_sum(n, D, start, pj, pfs, pfn, wc_disc, wc_wall, wc_fs, wc_fn, WL):
+def contact_stress_sum(n, D, start, pj, image, h, pfs, pfn, wc_disc, wc_wall, wc_fs, wc_fn, WL):
     """Σ over contacts of l_i f_j (thesis eq. 4.13 / 8.3 with unit thickness): the disc
     pairs (:func:`pair_stress_sum`), then the disc–wall contacts (:func:`wall_stress_sum`).
     Also returns the number of contacts carrying force (disc–disc, disc–wall).
     """
     s = np.zeros((2, 2))
-    ndd, _, _ = pair_stress_sum(n, D, start, pj, pfs, pfn, np.zeros(0), s)
+    ndd, _, _ = pair_stress_sum(n, D, start, pj, image, h, pfs, pfn, np.zeros(0), s)
     ndw = wall_stress_sum(D, wc_disc, wc_wall, wc_fs, wc_fn, WL, s)
     return s, ndd, ndw
 

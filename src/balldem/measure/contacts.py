@@ -21,8 +21,8 @@ def contact_stress_and_counts(model):
     model.ensure_lists()
     s = model.state
     p, w = s.contacts.pairs(), s.contacts.wall_contacts()
-    return contact_stress_sum(s.discs.n, s.discs.D, p.start, p.pj, p.fs, p.fn, w.disc, w.wall, w.fs, w.fn,
-                              s.walls.data)
+    return contact_stress_sum(s.discs.n, s.discs.D, p.start, p.pj, p.image, model.cell.h, p.fs, p.fn, w.disc,
+                              w.wall, w.fs, w.fn, s.walls.data)
 
 
 def contact_count(model):

@@ -42,7 +42,7 @@ def contact_sums(model, weight=None):
     p = model.state.contacts.pairs()
     w = np.zeros(0) if weight is None else np.ascontiguousarray(np.asarray(weight, float)[d.order[:d.n]])
     s = np.zeros((2, 2))
-    _, wxx, wyy = pair_stress_sum(d.n, d.D, p.start, p.pj, p.fs, p.fn, w, s)
+    _, wxx, wyy = pair_stress_sum(d.n, d.D, p.start, p.pj, p.image, model.cell.h, p.fs, p.fn, w, s)
     return s[0, 0], s[1, 1], wxx, wyy
 
 

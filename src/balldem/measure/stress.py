@@ -12,9 +12,12 @@ a convention a user must see, so it is an argument:
     thesis 7.3.3): with it the applied stress is recovered exactly in equilibrium.
 ``"bounding_box"``
     the box around the discs' outer edges.
+``"cell"``
+    the area det h of the periodic cell (:mod:`balldem.model.cell`).
 ``"auto"`` (default)
-    ``"boundary"`` when the model has one (horizontally constrained discs and
-    vertically constrained discs or platens), else ``"bounding_box"``.
+    ``"cell"`` in a periodic model; ``"boundary"`` when the model has one
+    (horizontally constrained discs and vertically constrained discs or platens);
+    else ``"bounding_box"``.
 a number
     that area.
 
@@ -31,7 +34,7 @@ import numpy as np
 from balldem.errors import BoundaryCollapsedError, InputError
 from balldem.measure.region import Region
 
-AREA_CONVENTIONS = ("auto", "boundary", "bounding_box")
+AREA_CONVENTIONS = ("auto", "boundary", "bounding_box", "cell")
 
 
 def stress_sum(model):
@@ -59,7 +62,11 @@ def stress_area(model, area="auto"):
         if area not in AREA_CONVENTIONS:
             raise InputError(f"area must be a number or one of {', '.join(AREA_CONVENTIONS)}, got {area!r}")
         if area == "auto":
-            area = "boundary" if has_boundary_box(model) else "bounding_box"
+            area = "cell" if model.periodic else ("boundary" if has_boundary_box(model) else "bounding_box")
+        if area == "cell":
+            if not model.periodic:
+                raise InputError("area 'cell' needs a periodic model (Model(..., periodic=True))")
+            return model.cell.area
         if area == "bounding_box":
             return bounding_area(model)
         w, h = packing_dimensions(model)
@@ -92,8 +99,7 @@ def stress_tensor(model, area="auto", region=None):
     c = model.contacts
     if c.size:
         inside = region.contains(c["x"], c["y"])
-        i, j = c["disc1"][inside] - 1, c["disc2"][inside] - 1
-        lx, ly = d["x"][j] - d["x"][i], d["y"][j] - d["y"][i]
+        lx, ly = c["lx"][inside], c["ly"][inside]
         s += _branch_force_sum(lx, ly, c["nx"][inside], c["ny"][inside], c["fn"][inside], c["fs"][inside])
     w = model.wall_contacts
     if w.size:

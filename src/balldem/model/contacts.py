@@ -9,6 +9,10 @@ disc then wall.  The lists are rebuilt (:mod:`balldem.kernels.neighbours2d`) whe
 disc has moved more than half the skin; forces of pairs present in both lists are
 carried over.
 
+In a periodic cell each pair also carries the image k of its second disc,
+``image`` (2, pairs) int8, the branch vector being x_j + h·k − x_i
+(:mod:`balldem.kernels.cell2d`); outside one it is empty, (2, 0).
+
 With rolling resistance on (docs/engine.md, "Rolling resistance") each pair and each
 disc–wall candidate also carries its rolling moment, ``pmr`` and ``wall_mr`` (the
 moment on the lower slot, resp. the disc), carried over, permuted and saved exactly as
@@ -25,6 +29,7 @@ from typing import NamedTuple
 import numpy as np
 
 from balldem.kernels import layout as L
+from balldem.kernels.cell2d import build_cell_pairs
 from balldem.kernels.contact2d import closest_point_on_wall
 from balldem.kernels.neighbours2d import (
     balanced_chunks, build_disc_pairs, build_wall_pairs, carry_pair_values, carry_wall_values,
@@ -32,7 +37,7 @@ from balldem.kernels.neighbours2d import (
 
 CONTACT_DTYPE = np.dtype([
     ("disc1", "i8"), ("disc2", "i8"), ("x", "f8"), ("y", "f8"), ("nx", "f8"), ("ny", "f8"),
-    ("overlap", "f8"), ("fn", "f8"), ("fs", "f8"), ("sliding", "?"),
+    ("overlap", "f8"), ("fn", "f8"), ("fs", "f8"), ("sliding", "?"), ("lx", "f8"), ("ly", "f8"),
 ])
 
 WALL_CONTACT_DTYPE = np.dtype([
@@ -42,7 +47,7 @@ WALL_CONTACT_DTYPE = np.dtype([
 
 _ARRAYS = ("start", "pj", "pfs", "pfn", "wall_disc", "wall_index", "wall_fs", "wall_fn")
 #: arrays added later (absent from older restart files: empty, no rolling moments)
-_LATER_ARRAYS = ("pmr", "wall_mr")
+_LATER_ARRAYS = ("pmr", "wall_mr", "image")
 
 
 class PairKernel(NamedTuple):
@@ -54,6 +59,7 @@ class PairKernel(NamedTuple):
     fn: np.ndarray  # (pairs,) normal force, compression positive
     chunks: np.ndarray  # (threads + 1,) slot ranges of about equal pair counts
     mr: np.ndarray  # (pairs,) rolling moment on the lower slot (on the other −mr); (0,) with rolling off
+    image: np.ndarray  # (2, pairs) int8 image of the higher slot in a periodic cell; (2, 0) otherwise
 
 
 class WallContactKernel(NamedTuple):
@@ -78,6 +84,7 @@ class ContactLists:
         self.wall_fn = np.zeros(0)
         self.pmr = np.zeros(0)
         self.wall_mr = np.zeros(0)
+        self.image = np.zeros((2, 0), np.int8)
         self.chunks = np.zeros(2, np.int64)
         self.stale = True
         self.rebuilds = 0
@@ -87,7 +94,7 @@ class ContactLists:
         return not self.stale and self.start.shape[0] == n + 1
 
     def pairs(self) -> PairKernel:
-        return PairKernel(self.start, self.pj, self.pfs, self.pfn, self.chunks, self.pmr)
+        return PairKernel(self.start, self.pj, self.pfs, self.pfn, self.chunks, self.pmr, self.image)
 
     def wall_contacts(self) -> WallContactKernel:
         return WallContactKernel(self.wall_disc, self.wall_index, self.wall_fs, self.wall_fn, self.wall_mr)
@@ -106,12 +113,22 @@ class ContactLists:
             if self.wall_mr.shape[0]:
                 self.wall_mr = np.zeros(0)
 
-    def rebuild(self, n, D, walls_data, skin, threads):
+    def rebuild(self, n, D, walls_data, skin, threads, cell=None):
         """New lists from the positions (cell grid, Verlet skin), the forces of pairs
         in both lists carried over; the reference positions for the next rebuild
-        test are set (inside the kernels); rolling moments, when in use, likewise."""
+        test are set (inside the kernels); rolling moments, when in use, likewise.
+        ``cell`` (a :class:`balldem.model.cell.PeriodicCell`, or None): the discs are
+        wrapped into the cell and the pairs found through its images."""
         old = (self.start, self.pj, self.wall_disc, self.wall_index)
-        self.start, self.pj, self.pfs, self.pfn = build_disc_pairs(n, D, skin, self.start, self.pj, self.pfs, self.pfn)
+        if cell is None:
+            self.start, self.pj, self.pfs, self.pfn = build_disc_pairs(n, D, skin, self.start, self.pj, self.pfs,
+                                                                       self.pfn)
+            self.image = np.zeros((2, 0), np.int8)
+        else:
+            n1, n2 = cell.bins(D, n, skin)
+            self.start, self.pj, self.image, self.pfs, self.pfn = build_cell_pairs(
+                n, D, cell.h, skin, n1, n2, self.start, self.pj, self.pfs, self.pfn)
+            cell.built(D, n, skin)
         self.wall_disc, self.wall_index, self.wall_fs, self.wall_fn = build_wall_pairs(
             n, D, walls_data, skin, self.wall_disc, self.wall_index, self.wall_fs, self.wall_fn)
         if self.pmr.shape[0]:
@@ -142,6 +159,10 @@ class ContactLists:
         self.pfn = self.pfn[order].copy()
         if self.pmr.shape[0]:
             self.pmr = self.pmr[order].copy()
+        if self.image.shape[1]:
+            # the image is that of the higher slot: a swapped pair sees the other side
+            sign = np.where(a > b, -1, 1).astype(np.int8)
+            self.image = (self.image * sign)[:, order].copy()
 
         d = inv[self.wall_disc.astype(np.int64)]
         order = np.lexsort((self.wall_index, d))
@@ -176,17 +197,26 @@ class ContactLists:
         :meth:`records` and :meth:`wall_records` list the same pairs."""
         return int(np.count_nonzero(self.pfn > 0)), int(np.count_nonzero(self.wall_fn > 0))
 
-    def records(self, discs, sliding):
+    def records(self, discs, sliding, h=None):
         """Disc–disc contacts (:meth:`count`) as :data:`CONTACT_DTYPE`, disc1 < disc2,
         the normal from disc1 to disc2 and the overlap from the current positions (it
         can be ≤ 0 for a pair that opened in the last motion step);
-        ``sliding(fn, fs, type_i, type_j)`` marks contacts at the Coulomb limit."""
+        ``sliding(fn, fs, type_i, type_j)`` marks contacts at the Coulomb limit.
+        ``lx``, ``ly``: the branch vector from the centre of disc1 to that of disc2 —
+        in a periodic cell (cell matrix ``h``) to the image of disc2 that touches
+        disc1, so that it differs from the difference of the centres for a contact
+        across the cell's edge; the contact point (x, y) is the one beside the
+        lower slot's centre."""
         n = discs.n
         D = discs.D
         i = np.repeat(np.arange(n), np.diff(self.start))
         j = self.pj.astype(np.int64)
         dx = D[L.X, j] - D[L.X, i]
         dy = D[L.Y, j] - D[L.Y, i]
+        if self.image.shape[1] and h is not None:
+            kx, ky = self.image[0].astype(float), self.image[1].astype(float)
+            dx = dx + h[0, 0] * kx + h[0, 1] * ky
+            dy = dy + h[1, 0] * kx + h[1, 1] * ky
         d = np.hypot(dx, dy)
         u = D[L.RADIUS, i] + D[L.RADIUS, j] - d
         sel = self.pfn > 0  # a contact: a positive stored normal force (see count)
@@ -200,6 +230,7 @@ class ContactLists:
         out["x"], out["y"] = D[L.X, i] + a * nx, D[L.Y, i] + a * ny
         sign = np.where(flip, -1.0, 1.0)
         out["nx"], out["ny"], out["overlap"] = sign * nx, sign * ny, u
+        out["lx"], out["ly"] = sign * dx, sign * dy
         out["fn"], out["fs"] = self.pfn[sel], self.pfs[sel]
         if i.size:
             out["sliding"] = sliding(out["fn"], out["fs"], discs.type_index[i], discs.type_index[j])
@@ -279,6 +310,12 @@ class ContactLists:
                 a = sc.array(arrays, key, np.float64, (None,))
                 if a.shape[0] not in (0, size):
                     sc.fail(key, f"has {a.shape[0]} entries, expected 0 (rolling resistance off) or {size}")
+        if "contacts_image" in arrays:  # files written before the periodic cell have none: not periodic
+            im = sc.array(arrays, "contacts_image", np.int8, (2, None))
+            if im.shape[1] not in (0, npairs):
+                sc.fail("contacts_image", f"has {im.shape[1]} entries, expected 0 (no periodic cell) or {npairs}")
+            if im.shape[1]:
+                sc.in_range(im, "contacts_image", -1, 2)
         sc.in_range(wd, "contacts_wall_disc", 0, n)
         sc.in_range(wi, "contacts_wall_index", 0, nwalls)
         if m > 1:

@@ -95,7 +95,8 @@ class EnergyGuard:
         s = model.state
         d, c = s.discs, s.contacts
         kn, ks = tables.kn, tables.ks
-        ke, se, mx, my, applied = energy_state(d.n, d.D, d.type_index, c.start, c.pj, c.pfs, s.walls.data,
+        ke, se, mx, my, applied = energy_state(d.n, d.D, d.type_index, c.start, c.pj, c.image, model.cell.h, c.pfs,
+                                               s.walls.data,
                                                c.wall_disc, c.wall_index, c.wall_fs, wall_types, kn, ks)
         if c.pmr.shape[0] or c.wall_mr.shape[0]:  # the rolling springs store energy too (rolling resistance)
             se += rolling_energy(d.n, d.D, d.type_index, c.start, c.pj, c.pmr, c.wall_disc, c.wall_index, wall_types,

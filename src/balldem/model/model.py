@@ -29,6 +29,7 @@ import numpy as np
 from balldem.errors import InputError
 from balldem.kernels import layout as L
 from balldem.model.boundary import StressBoundary
+from balldem.model.cell import PeriodicCell
 from balldem.model.checkpoint import load_checkpoint, save_checkpoint
 from balldem.model.damping import RayleighDamping, critical_step
 from balldem.model.discs import DiscArrays
@@ -91,6 +92,14 @@ class Model:
         :class:`~balldem.errors.EnergyGrowthError` when the kinetic plus strain energy
         exceeds the energy at the last check plus the work put in since by more than
         this fraction of their magnitudes (default 1); None switches the guard off.
+    periodic : bool
+        False (default): the working space is BALL's box.  True: it is a periodic
+        cell, first the rectangle ``width`` × ``height`` at the origin, which
+        deforms under the mixed stress/strain-rate control of
+        :meth:`set_cell_control` (:mod:`balldem.model.cell`, docs/periodic.md);
+        discs cross its sides and touch across them, so there are no walls, no
+        stress-controlled boundary discs, no servo and no gravity, and the working
+        space is no bound.
     bounded : bool
         True (default, BALL's): the working space is a bound, and a disc whose centre
         leaves it stops the run with :class:`~balldem.errors.WorkingSpaceError`
@@ -108,7 +117,7 @@ class Model:
     PARALLEL_MIN_DISCS = 2_000
 
     def __init__(self, width, height, *, max_discs=None, max_walls=None, threads=None, skin=None, overlap_limit=0.5,
-                 energy_margin=1.0, bounded=True):
+                 energy_margin=1.0, bounded=True, periodic=False):
         self.width = real("width", width, positive=True)
         self.height = real("height", height, positive=True)
         max_discs = None if max_discs is None else integer("max_discs", max_discs, minimum=0)
@@ -121,6 +130,10 @@ class Model:
         if not isinstance(bounded, (bool, np.bool_)):
             raise InputError(argument="bounded", reason=f"must be True or False, got {bounded!r}")
         self.bounded = bool(bounded)
+        if not isinstance(periodic, (bool, np.bool_)):
+            raise InputError(argument="periodic", reason=f"must be True or False, got {periodic!r}")
+        self.periodic = bool(periodic)
+        self.cell = PeriodicCell(self.width, self.height, self.periodic)
         self.state = State(DiscArrays(max_discs), walls=WallTable(max_walls))
         self.types = TypeTable()
         self.boundary = StressBoundary()
@@ -168,7 +181,7 @@ class Model:
         """(x_min, x_max, y_min, y_max) the disc centres must stay within while cycling:
         the working space when ``bounded``, otherwise ±1e300 (beyond which the cycle
         calls a value not finite)."""
-        if self.bounded:
+        if self.bounded and not self.periodic:
             return 0.0, self.width, 0.0, self.height
         return -1e300, 1e300, -1e300, 1e300
 
@@ -388,6 +401,7 @@ class Model:
         int
             The wall's index (0-based; :attr:`walls` lists them in this order).
         """
+        self._not_periodic('walls')
         k = self.state.walls.define(name, xc, yc, angle_deg, h1, h2, vx, vy, spin_deg, type)
         self.state.contacts.stale = True
         self._timestep = None
@@ -460,7 +474,10 @@ class Model:
             gx, gy = value
         except (TypeError, ValueError):
             raise InputError(f"gravity must be a pair (gx, gy), got {value!r}") from None
-        self._gravity = (real("gx", gx), real("gy", gy))
+        g = (real("gx", gx), real("gy", gy))
+        if g != (0.0, 0.0):
+            self._not_periodic("gravity")
+        self._gravity = g
 
     def set_gravity(self, gx=None, gy=None):
         """Set g_x and/or g_y (those given)."""
@@ -491,12 +508,56 @@ class Model:
             raise InputError(f"local damping coefficient must be below 1, got {c}")
         self._local_damping = c
 
+    def _not_periodic(self, what):
+        if self.periodic:
+            raise InputError(f"a periodic cell has no {what}: its sides are periodic and its stress is held by "
+                             "set_cell_control (make the model without periodic=True for a bounded sample)")
+
+    # ------------------------------------------------------------------ the periodic cell
+    @_edits
+    def set_cell_control(self, stress=None, strain_rate=None, gain=0.5, max_strain_rate=None, tolerance=1e-3,
+                         window=100, stress_scale=None):
+        """The periodic cell's mixed control (:mod:`balldem.model.cell`): ``stress`` and
+        ``strain_rate`` map the components "xx", "yy", "xy" to a stress held
+        (compression positive, over the cell area) or a strain rate prescribed
+        (compression positive, 1/time); a component in neither keeps strain rate 0.
+
+        Example: isotropic consolidation to 4000, then compression at constant lateral
+        stress::
+
+            m.set_cell_control(stress={"xx": 4000.0, "yy": 4000.0})
+            m.set_cell_control(stress={"xx": 4000.0}, strain_rate={"yy": 1e-3})
+        """
+        self.cell.set_control(stress, strain_rate, gain, max_strain_rate, tolerance, window, stress_scale)
+
+    @property
+    def cell_matrix(self):
+        """The periodic cell's matrix h (2×2, columns the cell vectors; a copy)."""
+        return self.cell.h.copy()
+
+    @property
+    def cell_reached(self):
+        """True when every stress-held component of the cell has been within its
+        tolerance for the control's window of cycles."""
+        return self.cell.reached
+
+    def cell_strain(self):
+        """Engineering strains of the cell since its reference (compression positive):
+        a dict with xx, yy, xy and volumetric (:meth:`balldem.model.cell.PeriodicCell.strain`)."""
+        return self.cell.strain()
+
+    @_edits
+    def reset_cell_strain(self):
+        """Make the present cell the reference of :meth:`cell_strain`."""
+        self.cell.reset_strain()
+
     # ------------------------------------------------------------------ the stress boundary
     @_edits
     def constrain_horizontally(self, discs):
         """BALL's HORIZONTALLY CONSTRAINED DISCS: these discs carry the horizontal stress.
         The list must be empty or lie on two opposite sides (left and right of the
         discs' mean x) now."""
+        self._not_periodic('stress-controlled boundary discs')
         slots = self._slots(discs)
         self.boundary.check(self.state.discs, horizontal=slots)
         self.boundary.set_lists(horizontal=slots)
@@ -506,6 +567,7 @@ class Model:
         """BALL's VERTICALLY CONSTRAINED DISCS: these discs carry the vertical stress.
         The list must be empty or lie on two opposite sides (below and above the
         discs' mean y) now."""
+        self._not_periodic('stress-controlled boundary discs')
         slots = self._slots(discs)
         self.boundary.check(self.state.discs, vertical=slots)
         self.boundary.set_lists(vertical=slots)
@@ -542,6 +604,7 @@ class Model:
         the horizontal boundary forces is the gap between the platens less one mean
         diameter of the horizontally constrained discs.  ``set_platens(None, None)``
         removes them."""
+        self._not_periodic('platens')
         if bottom is None and top is None:
             self.boundary.platens = (-1, -1)
             return
@@ -560,6 +623,7 @@ class Model:
         extent); they replace the vertically constrained discs (:meth:`set_platens`),
         and the horizontally constrained discs keep ``cell_stress``.  Returns the two
         wall indices."""
+        self._not_periodic('platens')
         idx = self._slots(corners)
         if idx.size != 4:
             raise InputError(f"corners must name four corner discs, got {len(idx)}")
@@ -631,6 +695,7 @@ class Model:
             forming a box) the current distance between the two walls perpendicular
             to it; "wall" (default otherwise) its own length h1 + h2.
         """
+        self._not_periodic('servo-controlled walls')
         self.servo = ServoWalls.configure(self.state.discs, self.state.walls, walls, stress, gain, max_velocity,
                                           tolerance, window, length)
 
@@ -861,7 +926,7 @@ class Model:
         (from the current positions), fn, fs (force on disc2 along n and t = (−ny, nx)),
         sliding)."""
         self.ensure_lists()
-        return self.state.contacts.records(self.state.discs, self._sliding)
+        return self.state.contacts.records(self.state.discs, self._sliding, self.cell.h if self.periodic else None)
 
     @property
     def wall_contacts(self):

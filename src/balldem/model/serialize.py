@@ -22,6 +22,7 @@ from balldem.errors import InputError, RestartError
 from balldem.kernels import layout as L
 from balldem.model import statecheck as sc
 from balldem.model.boundary import StressBoundary
+from balldem.model.cell import PeriodicCell
 from balldem.model.contacts import ContactLists
 from balldem.model.damping import RayleighDamping
 from balldem.model.discs import DiscArrays
@@ -33,13 +34,14 @@ from balldem.model.walls import WallTable
 def model_state(model):
     s = model.state
     arrays = {**s.discs.state_arrays(), **s.contacts.state_arrays(), **s.walls.state_arrays(),
-              **model.boundary.state_arrays(), **model.servo.state_arrays(), "energy": model._energy.copy(), "info": model._info.copy()}
+              **model.boundary.state_arrays(), **model.servo.state_arrays(), **model.cell.state_arrays(), "energy": model._energy.copy(), "info": model._info.copy()}
     d = model.damping
     meta = {
         "width": model.width, "height": model.height, "threads": model.threads, "skin": model.skin,
         "overlap_limit": model.overlap_limit,
         "discs": s.discs.state_meta(), "contacts": s.contacts.state_meta(), "walls": s.walls.state_meta(),
         "boundary": model.boundary.state_meta(), "servo": model.servo.state_meta(),
+        "cell": model.cell.state_meta(), "periodic": model.periodic,
         "fraction": model._fraction, "damping": [d.lmin, d.fmin, d.im, d.ik], "local_damping": model._local_damping,
         "gravity": list(model._gravity), "time_base": model._time_base, "steps_at_base": model._steps_at_base,
         "steps": model._steps, "dt_base": model._dt_base, "cycles": model.cycles,
@@ -130,6 +132,10 @@ def check_state(state):
     StressBoundary.check_state(arrays, g("boundary"), n, nw)
     if "servo" in meta:  # restart files written before servo walls existed have none: the servo is off
         ServoWalls.check_state(arrays, meta["servo"], list(g("walls")["names"]))
+    if "cell" in meta:  # restart files written before the periodic cell have none: not periodic
+        PeriodicCell.check_state(arrays, meta["cell"])
+        if sc.boolean(sc.get(meta, "periodic", ""), "periodic") != bool(meta["cell"]["active"]):
+            sc.fail("periodic", "must agree with cell.active")
     sc.array(arrays, "energy", np.float64, (threads, L.NENERGY))
     sc.array(arrays, "info", np.float64, (3,))
 
@@ -147,7 +153,7 @@ def model_from_state(cls, state):
 def _build(cls, arrays, meta):
     m = cls(meta["width"], meta["height"], threads=meta["threads"], skin=meta["skin"],
             overlap_limit=meta["overlap_limit"], energy_margin=meta.get("energy_margin", 1.0),
-            bounded=meta.get("bounded", True))
+            bounded=meta.get("bounded", True), periodic=meta.get("periodic", False))
     for number in meta["type_order"]:
         m.types.set(number)
         m.types.types[number] = DiscType(**meta["types"][str(number)])
@@ -156,6 +162,8 @@ def _build(cls, arrays, meta):
     m.state.walls = WallTable.from_state(arrays, meta["walls"])
     m.boundary = StressBoundary.from_state(arrays, meta["boundary"])
     m.servo = ServoWalls.from_state(arrays, meta.get("servo"))
+    if "cell" in meta:
+        m.cell = PeriodicCell.from_state(arrays, meta["cell"])
     m._energy = np.array(arrays["energy"])
     m._info = np.array(arrays["info"])
     m._fraction = meta["fraction"]

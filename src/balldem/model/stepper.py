@@ -83,7 +83,7 @@ class Stepper:
             if np.any(perm != np.arange(d.n)):
                 s.permute(perm, m.controllers)
             d.sorted = True
-        s.contacts.rebuild(d.n, d.D, s.walls.data, m.skin_length(), m.threads)
+        s.contacts.rebuild(d.n, d.D, s.walls.data, m.skin_length(), m.threads, m.cell if m.periodic else None)
         s.contacts.set_rolling(self._rolling)
 
     def ensure_lists(self):
@@ -143,17 +143,21 @@ class Stepper:
         work = WorkKernel(self.F, m._energy, m._info, guard.wall_work)
         boundary = m.boundary.kernel()
         servo = m.servo.kernel()
+        d = s.discs
+        cell = m.cell.kernel(m.threads, dt, float(d.D[L.RADIUS, :d.n].min()) if m.periodic else None)
         guard.begin(m, self._tables, self._wall_types)
         while done < ncycles:
             if s.contacts.stale:
                 self.rebuild()
                 boundary = m.boundary.kernel()
+                cell = m.cell.kernel(m.threads, dt, float(d.D[L.RADIUS, :d.n].min()) if m.periodic else None)
             s.contacts.set_rolling(self._rolling)  # (the moment arrays sized to the lists)
             ncols = history.width(len(s.walls)) if history is not None else 0
             rows = np.empty((ncycles - done if history is not None else 0, ncols))
             weight = history.weight_by_slot(s.discs.order, s.discs.n) if history is not None else np.zeros(0)
             ran, status = run_cycles(ncycles - done, s.discs.kernel(), s.contacts.pairs(), s.contacts.wall_contacts(),
-                                     s.walls.kernel(self._wall_types), self._tables, boundary, servo, motion, work,
+                                     s.walls.kernel(self._wall_types), self._tables, boundary, servo, cell, motion,
+                                     work,
                                      HistoryKernel(rows, weight))
             if history is not None:
                 steps = m._steps + 1 + np.arange(ran)

@@ -1,0 +1,296 @@
+"""The periodic cell, compiled (issue 12, point 1; docs/periodic.md).
+
+The cell is the parallelogram spanned by the columns a₁, a₂ of the cell matrix h
+(x = h·s, s the fractional coordinates in [0, 1)²).  It deforms homogeneously with
+a velocity gradient L, ḣ = L·h (the formulation of YADE's periodic cell: Šmilauer
+et al., *Yade documentation*, "Periodic boundary conditions", and its
+PeriTriaxController; also Thornton 2000's periodic cell):
+
+* disc velocities are **fluctuations** u about the mean field L·x: a disc moves by
+  x ← x + (u + L·x)Δt, so every contact sees the relative velocity
+  Δu + L·d (d the branch vector, image included), and the damping acts on the
+  fluctuation only (it does not resist the cell's deformation);
+* a pair is listed with the **image** k ∈ {−1, 0, 1}² of its second disc, so that
+  its branch vector is d = x_j + h·k − x_i: the minimum image, found on a grid in
+  fractional coordinates (any shape of cell, sheared or not);
+* discs are wrapped into the cell (s ← s − ⌊s⌋) when the list is rebuilt, and
+  only then, so that the images of listed pairs stay valid between builds.
+
+The stress the controller reads is the Love–Weber average over the cell area
+det h (thesis eq. 4.13), summed per thread in the contact pass; the controller
+(:func:`cell_control`) then sets L for the next step, component by component.
+"""
+
+import numpy as np
+from numba import njit
+
+from balldem.kernels.layout import RADIUS, X, X_REF, Y, Y_REF
+from balldem.kernels.neighbours2d import carry_pair_values
+
+#: the component modes of the mixed control
+STRAIN_RATE, STRESS = 0, 1
+#: per-thread sums written by the contact pass: Σ l_a f_b (xx, xy, yx, yy), then the
+#: stiffness sums of the three controlled components (xx, yy, xy)
+S_XX, S_XY, S_YX, S_YY, K_XX, K_YY, K_XY = range(7)
+NSUMS = 7
+#: the cell's status vector: consecutive cycles within tolerance, then the
+#: last measured stress (xx, xy, yx, yy over det h) and stiffnesses (xx, yy, xy)
+C_WITHIN, C_SXX, C_SXY, C_SYX, C_SYY, C_KXX, C_KYY, C_KXY = range(8)
+NSTATUS = 8
+
+
+@njit(cache=True, inline="always")
+def branch_shift(h, image, k):
+    """h·k of pair k: the shift from the second disc to its image."""
+    kx = image[0, k]
+    ky = image[1, k]
+    return h[0, 0] * kx + h[0, 1] * ky, h[1, 0] * kx + h[1, 1] * ky
+
+
+@njit(cache=True)
+def wrap_into_cell(n, D, h):
+    """Moves every disc centre into the cell (s ← s − ⌊s⌋), its reference position
+    with it."""
+    det = h[0, 0] * h[1, 1] - h[0, 1] * h[1, 0]
+    i00 = h[1, 1] / det
+    i01 = -h[0, 1] / det
+    i10 = -h[1, 0] / det
+    i11 = h[0, 0] / det
+    for i in range(n):
+        x = D[X, i]
+        y = D[Y, i]
+        s1 = i00 * x + i01 * y
+        s2 = i10 * x + i11 * y
+        f1 = np.floor(s1)
+        f2 = np.floor(s2)
+        if f1 != 0.0 or f2 != 0.0:
+            D[X, i] = x - h[0, 0] * f1 - h[0, 1] * f2
+            D[Y, i] = y - h[1, 0] * f1 - h[1, 1] * f2
+
+
+@njit(cache=True)
+def cell_bins(h, cell_size):
+    """Bins of the fractional grid along s₁ and s₂: the distance between the lines of
+    constant s₁ is det h / |a₂| (likewise for s₂), divided into bins at least
+    ``cell_size`` wide."""
+    det = abs(h[0, 0] * h[1, 1] - h[0, 1] * h[1, 0])
+    len1 = np.sqrt(h[0, 0] ** 2 + h[1, 0] ** 2)
+    len2 = np.sqrt(h[0, 1] ** 2 + h[1, 1] ** 2)
+    return int(det / len2 / cell_size), int(det / len1 / cell_size)
+
+
+@njit(cache=True)
+def _grid(n, D, h, n1, n2):
+    det = h[0, 0] * h[1, 1] - h[0, 1] * h[1, 0]
+    i00 = h[1, 1] / det
+    i01 = -h[0, 1] / det
+    i10 = -h[1, 0] / det
+    i11 = h[0, 0] / det
+    cell_of = np.empty(n, np.int64)
+    counts = np.zeros(n1 * n2 + 1, np.int64)
+    for i in range(n):
+        s1 = i00 * D[X, i] + i01 * D[Y, i]
+        s2 = i10 * D[X, i] + i11 * D[Y, i]
+        b1 = min(max(int(s1 * n1), 0), n1 - 1)
+        b2 = min(max(int(s2 * n2), 0), n2 - 1)
+        c = b2 * n1 + b1
+        cell_of[i] = c
+        counts[c + 1] += 1
+    for c in range(n1 * n2):
+        counts[c + 1] += counts[c]
+    fill = counts[:-1].copy()
+    order = np.empty(n, np.int32)
+    for i in range(n):
+        c = cell_of[i]
+        order[fill[c]] = i
+        fill[c] += 1
+    return cell_of, counts, order
+
+
+@njit(cache=True)
+def _scan(n, D, h, skin, n1, n2, cell_of, cell_start, order, start, pj, image, fill):
+    """Count (fill=False) or write (fill=True) the neighbours j > i of every disc,
+    with the image of j; n1, n2 ≥ 3, so each disc appears once among the nine bins."""
+    for i in range(n):
+        xi = D[X, i]
+        yi = D[Y, i]
+        ri = D[RADIUS, i]
+        c = cell_of[i]
+        b1 = c % n1
+        b2 = c // n1
+        m = start[i] if fill else 0
+        for o2 in range(-1, 2):
+            g2 = b2 + o2
+            k2 = 0
+            if g2 < 0:
+                g2 += n2
+                k2 = -1
+            elif g2 >= n2:
+                g2 -= n2
+                k2 = 1
+            for o1 in range(-1, 2):
+                g1 = b1 + o1
+                k1 = 0
+                if g1 < 0:
+                    g1 += n1
+                    k1 = -1
+                elif g1 >= n1:
+                    g1 -= n1
+                    k1 = 1
+                g = g2 * n1 + g1
+                for q in range(cell_start[g], cell_start[g + 1]):
+                    j = order[q]
+                    if j <= i:
+                        continue
+                    dx = D[X, j] + h[0, 0] * k1 + h[0, 1] * k2 - xi
+                    dy = D[Y, j] + h[1, 0] * k1 + h[1, 1] * k2 - yi
+                    reach = ri + D[RADIUS, j] + skin
+                    if dx * dx + dy * dy < reach * reach:
+                        if fill:
+                            pj[m] = j
+                            image[0, m] = k1
+                            image[1, m] = k2
+                        m += 1
+        if fill:
+            # insertion sort of the (short) row by j, the images moving with it
+            for a in range(start[i] + 1, m):
+                v = pj[a]
+                v1 = image[0, a]
+                v2 = image[1, a]
+                b = a - 1
+                while b >= start[i] and pj[b] > v:
+                    pj[b + 1] = pj[b]
+                    image[0, b + 1] = image[0, b]
+                    image[1, b + 1] = image[1, b]
+                    b -= 1
+                pj[b + 1] = v
+                image[0, b + 1] = v1
+                image[1, b + 1] = v2
+        else:
+            start[i + 1] = m
+
+
+@njit(cache=True)
+def build_cell_pairs(n, D, h, skin, n1, n2, old_start, old_pj, old_fs, old_fn):
+    """The CSR neighbour list of a periodic cell with the image of each pair (after
+    wrapping the discs into the cell); the forces of pairs (i, j) in the old list are
+    carried over (a pair has one image at a time: the cell is at least three bins
+    across, each wider than the reach)."""
+    wrap_into_cell(n, D, h)
+    cell_of, cell_start, order = _grid(n, D, h, n1, n2)
+    start = np.zeros(n + 1, np.int64)
+    pj = np.empty(0, np.int32)
+    image = np.empty((2, 0), np.int8)
+    _scan(n, D, h, skin, n1, n2, cell_of, cell_start, order, start, pj, image, False)
+    for i in range(n):
+        start[i + 1] += start[i]
+    pj = np.empty(start[n], np.int32)
+    image = np.empty((2, start[n]), np.int8)
+    _scan(n, D, h, skin, n1, n2, cell_of, cell_start, order, start, pj, image, True)
+    pfs = carry_pair_values(n, old_start, old_pj, old_fs, start, pj)
+    pfn = carry_pair_values(n, old_start, old_pj, old_fn, start, pj)
+    for i in range(n):
+        D[X_REF, i] = D[X, i]
+        D[Y_REF, i] = D[Y, i]
+    return start, pj, image, pfs, pfn
+
+
+@njit(cache=True)
+def cell_control(cell, nt, dt):
+    """The mixed controller (after the contact pass, before the motion): reads the
+    per-thread sums, sets the velocity gradient L of the coming step component by
+    component, and returns the work the cell does on the discs in this step.
+
+    For a component c = xx, yy, xy:
+
+    * strain rate prescribed: L_c = −ε̇_c (compression positive, ε_xy tensorial and
+      L symmetric, so the cell does not spin);
+    * stress held: L_c = g·(σ_c − σ*_c)/(K_c Δt), ``abs(L_c)`` ≤ the cap, with K_c the
+      affine stiffness of the contacts for that component, (1/A) Σ (k_n a_n² + k_s a_t²),
+      a_n = n·E_c·d, a_t = t·E_c·d (E_c the unit strain of the component): the strain
+      that removes the error if the discs followed the cell affinely, times the
+      gain g < 1.  The stress answers an affine step at once (every disc moves
+      with the cell) and the non-affine relaxation only softens it, so the error
+      decays without overshoot for any packing; K = 0 (no contact) compresses or
+      extends at the cap.  (The derivation of PFC's servo gain, here per
+      component of the cell; YADE's PeriTriaxController uses the same stiffness
+      estimate.)
+
+    σ is the stress of this cycle's forces, compression positive; the work is
+    −A σ:L Δt (σ:L = σ_xx L_xx + σ_yy L_yy + 2 σ_xy L_xy).
+    """
+    h = cell.h
+    L = cell.vel
+    sums = cell.sums
+    st = cell.status
+    area = h[0, 0] * h[1, 1] - h[0, 1] * h[1, 0]
+    acc = np.zeros(NSUMS)
+    for t in range(nt):
+        for q in range(NSUMS):
+            acc[q] += sums[t, q]
+            sums[t, q] = 0.0
+    sxx = acc[S_XX] / area
+    syy = acc[S_YY] / area
+    sxy = 0.5 * (acc[S_XY] + acc[S_YX]) / area
+    st[C_SXX] = sxx
+    st[C_SXY] = acc[S_XY] / area
+    st[C_SYX] = acc[S_YX] / area
+    st[C_SYY] = syy
+    st[C_KXX] = acc[K_XX] / area
+    st[C_KYY] = acc[K_YY] / area
+    st[C_KXY] = acc[K_XY] / area
+    within = True
+    rates = np.zeros(3)
+    for c in range(3):
+        if cell.mode[c] == STRAIN_RATE:
+            rates[c] = -cell.target[c]
+            continue
+        sigma = sxx if c == 0 else (syy if c == 1 else sxy)
+        err = sigma - cell.target[c]
+        if abs(err) > cell.tolerance * cell.scale:
+            within = False
+        k = st[C_KXX + c]
+        if k > 0.0:
+            r = cell.gain * err / (k * dt)
+        else:
+            r = cell.max_rate if err > 0.0 else -cell.max_rate
+        if r > cell.max_rate:
+            r = cell.max_rate
+        elif r < -cell.max_rate:
+            r = -cell.max_rate
+        rates[c] = r
+    st[C_WITHIN] = st[C_WITHIN] + 1.0 if within else 0.0
+    L[0, 0] = rates[0]
+    L[1, 1] = rates[1]
+    L[0, 1] = rates[2]
+    L[1, 0] = rates[2]
+    work = -area * (sxx * rates[0] + syy * rates[1] + 2.0 * sxy * rates[2]) * dt
+    # ḣ = L h over the step (the discs follow in the motion loop)
+    h00 = h[0, 0] + (L[0, 0] * h[0, 0] + L[0, 1] * h[1, 0]) * dt
+    h01 = h[0, 1] + (L[0, 0] * h[0, 1] + L[0, 1] * h[1, 1]) * dt
+    h10 = h[1, 0] + (L[1, 0] * h[0, 0] + L[1, 1] * h[1, 0]) * dt
+    h11 = h[1, 1] + (L[1, 0] * h[0, 1] + L[1, 1] * h[1, 1]) * dt
+    h[0, 0] = h00
+    h[0, 1] = h01
+    h[1, 0] = h10
+    h[1, 1] = h11
+    return work
+
+
+@njit(cache=True)
+def affine_since_build(cell):
+    """The largest relative displacement the cell's deformation since the last
+    neighbour build can give two discs a reach apart: ‖h·h_ref⁻¹ − I‖ × reach (the
+    Frobenius norm bounds the operator norm)."""
+    h = cell.h
+    r = cell.h_ref
+    det = r[0, 0] * r[1, 1] - r[0, 1] * r[1, 0]
+    i00 = r[1, 1] / det
+    i01 = -r[0, 1] / det
+    i10 = -r[1, 0] / det
+    i11 = r[0, 0] / det
+    f00 = h[0, 0] * i00 + h[0, 1] * i10 - 1.0
+    f01 = h[0, 0] * i01 + h[0, 1] * i11
+    f10 = h[1, 0] * i00 + h[1, 1] * i10
+    f11 = h[1, 0] * i01 + h[1, 1] * i11 - 1.0
+    return np.sqrt(f00 * f00 + f01 * f01 + f10 * f10 + f11 * f11) * cell.reach
