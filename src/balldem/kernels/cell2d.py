@@ -239,6 +239,12 @@ def cell_control(cell, nt, dt):
     st[C_KXX] = acc[K_XX] / area
     st[C_KYY] = acc[K_YY] / area
     st[C_KXY] = acc[K_XY] / area
+    cap = cell.max_rate
+    if cap == 0.0:
+        # the default cap, from the present cell (a function of the state alone, so that
+        # a run split into calls or restarted goes on as one)
+        size = max(np.sqrt(h[0, 0] ** 2 + h[1, 0] ** 2), np.sqrt(h[0, 1] ** 2 + h[1, 1] ** 2))
+        cap = max(cell.cap_speed / size, cell.rate_floor)
     within = True
     rates = np.zeros(3)
     for c in range(3):
@@ -253,11 +259,11 @@ def cell_control(cell, nt, dt):
         if k > 0.0:
             r = cell.gain * err / (k * dt)
         else:
-            r = cell.max_rate if err > 0.0 else -cell.max_rate
-        if r > cell.max_rate:
-            r = cell.max_rate
-        elif r < -cell.max_rate:
-            r = -cell.max_rate
+            r = cap if err > 0.0 else -cap
+        if r > cap:
+            r = cap
+        elif r < -cap:
+            r = -cap
         rates[c] = r
     st[C_WITHIN] = st[C_WITHIN] + 1.0 if within else 0.0
     L[0, 0] = rates[0]

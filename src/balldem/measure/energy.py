@@ -5,6 +5,7 @@ velocities), E_s strain energy stored in the contact springs (Σ F_n²/2k_n + F_
 plus Σ M_r²/2k_r of the rolling springs when rolling resistance is on):
 
     work in  = wall work + applied-force work (incl. stress boundaries) + gravity work
+               + cell work (a periodic cell: −A σ:L Δt per step, :mod:`balldem.kernels.cell2d`)
     work out = ΔE_k + ΔE_s + friction + contact damping + global damping + rolling dissipation
 
 Friction dissipation is F_max × slip per sliding step, rolling dissipation likewise
@@ -63,9 +64,10 @@ def energy_balance(model):
         "applied_work": float(acc[L.E_APPLIED_WORK]),
         "gravity_work": float(acc[L.E_GRAVITY_WORK]),
         "rolling": float(acc[L.E_ROLLING]),
+        "cell_work": float(acc[L.E_CELL_WORK]),
         "initial_stored": model.energy_baseline,
     }
-    work_in = out["wall_work"] + out["applied_work"] + out["gravity_work"]
+    work_in = out["wall_work"] + out["applied_work"] + out["gravity_work"] + out["cell_work"]
     work_out = (kinetic + strain - model.energy_baseline + out["friction"] + out["contact_damping"]
                 + out["global_damping"] + out["rolling"])
     out["work_in"] = work_in

@@ -22,7 +22,9 @@ each of xx, yy and xy either has its strain rate prescribed or holds a stress.
   default 0.5) is below 1 and the stress answers an affine step at once, so the
   control is stable for any packing without tuning;
 * the cap (``max_strain_rate``, 1/time): by default the rate at which opposite sides
-  of the cell approach by :data:`CAP_PER_STEP` of the smallest radius per step;
+  of the cell approach by :data:`CAP_PER_STEP` of the smallest radius per step, or
+  :data:`RATE_CAP_FACTOR` times the largest prescribed strain rate if that is more
+  (a held side must be able to follow the dilatancy of a prescribed one);
 * **reached**: every held component within ``tolerance`` × the largest target
   magnitude (or ``tolerance`` × ``stress_scale`` when given) for ``window``
   consecutive cycles (defaults 10⁻³ and 100).
@@ -50,6 +52,8 @@ from balldem.kernels.cell2d import (
 COMPONENTS = ("xx", "yy", "xy")
 #: the default cap: opposite sides approach by this fraction of the smallest radius per step
 CAP_PER_STEP = 1e-3
+#: ... or this many times the largest prescribed strain rate, whichever is more
+RATE_CAP_FACTOR = 10.0
 #: the fewest grid bins across the cell (each at least 2·r_max + skin wide): with
 #: three, a pair has one image at a time (the minimum image)
 MIN_BINS = 3
@@ -63,7 +67,9 @@ class CellKernel(NamedTuple):
     mode: np.ndarray  # (3,) int64 STRAIN_RATE or STRESS per component xx, yy, xy
     target: np.ndarray  # (3,) the strain rate (compression positive) or stress target
     gain: float
-    max_rate: float  # cap on abs(L_c), 1/time
+    max_rate: float  # cap on abs(L_c), 1/time (0: the default cap, from the two below)
+    cap_speed: float  # the default cap: this speed of one side towards the other over the cell size ...
+    rate_floor: float  # ... or at least this rate
     tolerance: float
     scale: float  # the stress the tolerance is a fraction of
     reach: float  # 2·r_max + skin at the last build
@@ -226,16 +232,16 @@ class PeriodicCell:
         if self._sums is None or self._sums.shape[0] != threads:
             self._sums = np.zeros((threads, NSUMS))
         if not self.active:
-            return CellKernel(False, self.h, self.vel, self.h_ref, self.mode, self.target, 0.5, 0.0, 1.0, 1.0, 0.0,
-                              self._sums, self.status)
-        cap = self.max_strain_rate
-        if cap is None:
-            size = max(float(np.hypot(*self.h[:, 0])), float(np.hypot(*self.h[:, 1])))
-            cap = CAP_PER_STEP * rmin / (size * dt) if dt and rmin else 0.0
+            return CellKernel(False, self.h, self.vel, self.h_ref, self.mode, self.target, 0.5, 0.0, 0.0, 0.0, 1.0,
+                              1.0, 0.0, self._sums, self.status)
+        cap = 0.0 if self.max_strain_rate is None else self.max_strain_rate
+        speed = CAP_PER_STEP * rmin / dt if dt and rmin else 0.0
+        rates = np.abs(self.target[self.mode == STRAIN_RATE])
+        floor = RATE_CAP_FACTOR * float(rates.max()) if rates.size else 0.0
         held = self.mode == STRESS
         scale = self.stress_scale if self.stress_scale is not None else (
             float(np.abs(self.target[held]).max()) if held.any() else 1.0)
-        return CellKernel(True, self.h, self.vel, self.h_ref, self.mode, self.target, self.gain, cap,
+        return CellKernel(True, self.h, self.vel, self.h_ref, self.mode, self.target, self.gain, cap, speed, floor,
                           self.tolerance, scale, self.reach, self._sums, self.status)
 
     # ------------------------------------------------------------- state
