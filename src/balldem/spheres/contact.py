@@ -21,10 +21,13 @@ Per contact, with unit normal n from body i to body j (from the wall to the sphe
   2. F_s ← F_s − F_s × (½Δt ((ω_i + ω_j)·n) n), the rigid twist about n at the mean spin;
 
   then its normal component, left by the first-order rotations, is removed, so F_s
-  stays exactly in the contact plane.  n_old, the normal of the previous step, is not
+  stays exactly in the contact plane, and it is scaled back to its size before the
+  rotations (a rotation keeps the size; the first-order formulas grow it by 1 + O(θ²)
+  a step, 0.3 % over a quarter turn in 400 steps, tests/spheres/test_collisions.py;
+  LIGGGHTS rescales its rotated shear history the same way).  n_old, the normal of the previous step, is not
   stored: central differences moved the centres by exactly v Δt, so d_old = d − Δv Δt
-  and n_old × n = Δt (d × Δv)/(d_old·d) to first order in the rotation (the sine of
-  the angle by |d_old||d| ≈ d_old·d; the difference is of second order);
+  and n_old × n = (d_old × d)/(|d_old||d|) = Δt (d × Δv)/d² to first order in the
+  rotation (as the rotation formula itself; the next term is of second order);
 * Coulomb limit |F_s| ≤ μ F_n + c (cohesion c) on the elastic normal force: beyond
   it F_s is scaled back onto the limit; the shear dashpot −β k_s v_t is not applied
   while sliding (thesis 8.1.1);
@@ -53,7 +56,8 @@ assert NPAIR == 4
 def shear_update(fx, fy, fz, rx, ry, rz, tw, nx, ny, nz, vtx, vty, vtz, ks, dt):
     """The shear force carried from the last step (fx, fy, fz), turned by the rotation
     (rx, ry, rz) = n_old × n, then twisted about n by the angle ``tw``, projected onto the
-    plane normal to n and incremented by −k_s v_t Δt (see the module docstring)."""
+    plane normal to n, scaled back to its size, and incremented by −k_s v_t Δt (see the
+    module docstring)."""
     # 1. F ← F − F × (n_old × n)
     ax = fx - (fy * rz - fz * ry)
     ay = fy - (fz * rx - fx * rz)
@@ -62,9 +66,19 @@ def shear_update(fx, fy, fz, rx, ry, rz, tw, nx, ny, nz, vtx, vty, vtz, ks, dt):
     bx = ax - tw * (ay * nz - az * ny)
     by = ay - tw * (az * nx - ax * nz)
     bz = az - tw * (ax * ny - ay * nx)
-    # the normal component the first-order rotations leave
+    # the normal component the first-order rotations leave ...
     p = bx * nx + by * ny + bz * nz
-    return (bx - p * nx - ks * vtx * dt, by - p * ny - ks * vty * dt, bz - p * nz - ks * vtz * dt)
+    bx -= p * nx
+    by -= p * ny
+    bz -= p * nz
+    # ... and their growth of the size, 1 + O(θ²) a step, undone: a rotation keeps it
+    b2 = bx * bx + by * by + bz * bz
+    if b2 > 0.0:
+        g = np.sqrt((fx * fx + fy * fy + fz * fz) / b2)
+        bx *= g
+        by *= g
+        bz *= g
+    return bx - ks * vtx * dt, by - ks * vty * dt, bz - ks * vtz * dt
 
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath={"nsz", "contract"})
@@ -147,8 +161,8 @@ def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, 
             wxj = D[WX, j]
             wyj = D[WY, j]
             wzj = D[WZ, j]
-            # n_old × n = Δt (d × Δv) / (d_old · d), d_old = d − Δv Δt
-            s = dt / (d2 - dt * (dx * dvx + dy * dvy + dz * dvz))
+            # n_old × n = Δt (d × Δv) / d² to first order (d_old = d − Δv Δt)
+            s = dt * inv * inv
             rx = s * (dy * dvz - dz * dvy)
             ry = s * (dz * dvx - dx * dvz)
             rz = s * (dx * dvy - dy * dvx)

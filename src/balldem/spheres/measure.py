@@ -1,0 +1,88 @@
+"""Measurements of a sphere model, from its public state (defined once here).
+
+* :func:`stress_tensor`: the average stress of Love (1927) and Weber (1966), thesis
+  eq. 4.13, σ_ij = (1/V) Σ_c l_i f_j (compression positive) over the contacts carrying
+  force: sphere pairs with l the branch vector from sphere1's centre to sphere2's
+  (nearest image) and f the elastic contact force on sphere2 (as
+  :mod:`balldem.measure.stress` for discs); sphere–wall contacts in the particle form
+  −(x_c − x_p) ⊗ f_c (contact point x_c, sphere centre x_p, f_c the force on the
+  sphere), which is the pair term split between the two bodies.
+* :func:`kinetic_energy`, :func:`strain_energy`, :func:`linear_momentum`,
+  :func:`angular_momentum` (about the origin, spin included).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from balldem.errors import InputError
+
+
+def stress_tensor(model, volume=None, walls=True):
+    """(3, 3) σ = (1/V) Σ_c l ⊗ f; ``volume`` defaults to the box's lx·ly·lz."""
+    V = model.volume if volume is None else float(volume)
+    if not V > 0:
+        raise InputError(argument="volume", reason=f"must be positive, got {volume!r}")
+    c = model.contacts
+    l = np.stack([c["dx"], c["dy"], c["dz"]], axis=1)
+    n = np.stack([c["nx"], c["ny"], c["nz"]], axis=1)
+    f = c["fn"][:, None] * n + np.stack([c["fsx"], c["fsy"], c["fsz"]], axis=1)
+    s = l.T @ f
+    if walls:
+        w = model.wall_contacts
+        if len(w):
+            sp = model.spheres
+            idx = w["sphere"] - 1
+            centre = np.stack([sp["x"][idx], sp["y"][idx], sp["z"][idx]], axis=1)
+            cp = np.stack([w["x"], w["y"], w["z"]], axis=1)
+            nw = np.stack([w["nx"], w["ny"], w["nz"]], axis=1)
+            fw = w["fn"][:, None] * nw + np.stack([w["fsx"], w["fsy"], w["fsz"]], axis=1)
+            # the force on the sphere at the contact point, branch from the centre: the particle
+            # form Σ (x_c − x_p) ⊗ f_c with the compression-positive sign of the pair term
+            s -= (cp - centre).T @ fw
+    return s / V
+
+
+def kinetic_energy(model):
+    """Σ ½ m v² + ½ I ω² (I = 2/5 m r²), from the half-step velocities."""
+    s = model.spheres
+    v2 = s["vx"] ** 2 + s["vy"] ** 2 + s["vz"] ** 2
+    w2 = s["wx"] ** 2 + s["wy"] ** 2 + s["wz"] ** 2
+    return float(0.5 * (s["mass"] * v2).sum() + 0.5 * (0.4 * s["mass"] * s["radius"] ** 2 * w2).sum())
+
+
+def strain_energy(model):
+    """Σ ½ F_n²/k_n + ½ |F_s|²/k_s over the contacts (the springs' energy)."""
+    KN, KS, _, _ = model.types.pair_tables()
+    t = {int(k): v for k, v in zip(model.types.number_of_index(), range(len(model.types.number_of_index())))}
+    sp = model.spheres
+    total = 0.0
+    c = model.contacts
+    if len(c):
+        ti = np.array([t[int(x)] for x in sp["type"][c["sphere1"] - 1]])
+        tj = np.array([t[int(x)] for x in sp["type"][c["sphere2"] - 1]])
+        fs2 = c["fsx"] ** 2 + c["fsy"] ** 2 + c["fsz"] ** 2
+        total += float((0.5 * c["fn"] ** 2 / KN[ti, tj] + 0.5 * fs2 / KS[ti, tj]).sum())
+    w = model.wall_contacts
+    if len(w):
+        wt = {nm: t[int(tp)] for nm, tp in zip(model.walls_table.names, model.walls_table.type_numbers)}
+        ti = np.array([t[int(x)] for x in sp["type"][w["sphere"] - 1]])
+        tw = np.array([wt[str(x)] for x in w["wall"]])
+        fs2 = w["fsx"] ** 2 + w["fsy"] ** 2 + w["fsz"] ** 2
+        total += float((0.5 * w["fn"] ** 2 / KN[ti, tw] + 0.5 * fs2 / KS[ti, tw]).sum())
+    return total
+
+
+def linear_momentum(model):
+    s = model.spheres
+    return np.array([(s["mass"] * s[k]).sum() for k in ("vx", "vy", "vz")])
+
+
+def angular_momentum(model):
+    """Σ m x × v + I ω about the origin."""
+    s = model.spheres
+    x = np.stack([s["x"], s["y"], s["z"]], axis=1)
+    v = np.stack([s["vx"], s["vy"], s["vz"]], axis=1)
+    w = np.stack([s["wx"], s["wy"], s["wz"]], axis=1)
+    inertia = 0.4 * s["mass"] * s["radius"] ** 2
+    return (s["mass"][:, None] * np.cross(x, v)).sum(axis=0) + (inertia[:, None] * w).sum(axis=0)
