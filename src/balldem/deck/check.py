@@ -92,6 +92,7 @@ class DeckCheck:
         self.walls: list[str] = []
         self.wall_types: list[int | None] = []  # None: not known here (PLATTEN without ITYPE)
         self.horizontal = self.vertical = self.platens = False
+        self.periodic = self.servo = False
 
     def fail(self, st, message):
         raise DeckError(f"{st.where}: {st.name}: {message}")
@@ -156,6 +157,14 @@ class DeckCheck:
 
     # ------------------------------------------------------------------ statements
     def __call__(self, st):
+        if st.name == "PERIODIC" and (self.previous is None or self.previous.name != "START"):
+            after = f"it follows {self.previous.name}" if self.previous is not None else "it comes first"
+            self.fail(st, f"must follow START directly (the cell is decided before anything is in it); {after}")
+        if self.known and self.periodic and st.name in PERIODIC_REFUSED:
+            if not (st.name in ("XGRAVITY", "YGRAVITY") and not st.values[st.command.params[0].name]) and not (
+                    st.command.form == "list" and not st.values["NUMBER"]):
+                self.fail(st, f"a periodic cell has no {PERIODIC_REFUSED[st.name]} (PERIODIC): its sides are "
+                              "periodic and its stress is held by CELL")
         handler = getattr(self, "do_" + st.name.lower(), None)
         if handler is not None and (self.known or st.name in ("START", "RESTART")):
             handler(st, st.values)
@@ -239,9 +248,61 @@ class DeckCheck:
             self.fail(st, f"no wall named {v['NAME']!r}; walls defined: {', '.join(self.walls) or 'none'}")
         self.wall_types[self.walls.index(key)] = v["ITYPE"]
 
+    def do_periodic(self, st, v):
+        self.periodic = True
+
+    def do_cell(self, st, v):
+        if not self.periodic:
+            self.fail(st, CELL_NEEDS_PERIODIC)
+
+    def do_reach(self, st, v):
+        if not (self.periodic or self.servo):
+            self.fail(st, REACH_NEEDS_CONTROL)
+        if v["NMAX"] > 0:
+            self._cycling(st)
+
+    def do_generate(self, st, v):
+        t = v["ITYPE"]
+        self._require(st, t, ("density",), "disc")
+        if t in self.disc_types:
+            self.fail(st, f"type {t} has discs already; GENERATE gives its type the smallest radius placed, so it "
+                          "needs a type of its own (another ITYPE)")
+        if v["XL"] is not None and not (0 <= v["XL"] and v["XU"] <= self.width and 0 <= v["YL"]
+                                        and v["YU"] <= self.height):
+            self.fail(st, f"the region {v['XL']!r} <= x <= {v['XU']!r}, {v['YL']!r} <= y <= {v['YU']!r} must lie in "
+                          f"the working space 0 <= x <= {self.width}, 0 <= y <= {self.height}")
+        amount = v["AMOUNT"]
+        if amount >= 1:
+            count = int(amount)
+            self._room(st, count)
+            self._memory(st, count, f"AMOUNT = {count} discs; ")
+            self.lo += count
+            self.hi += count
+        else:  # as many as fill the fraction: at most its area over the smallest disc's
+            from balldem.errors import InputError
+            from balldem.generate import LogNormal
+
+            try:
+                rmin = LogNormal(v["A"], v["B"]).rmin if v["DIST"] == "LOGNORMAL" else v["A"]
+            except InputError as exc:
+                self.fail(st, f"DIST A B: {exc}")
+            w = (v["XU"] - v["XL"]) if v["XL"] is not None else self.width
+            h = (v["YU"] - v["YL"]) if v["XL"] is not None else self.height
+            most = int(amount * w * h / (3.141592653589793 * rmin * rmin)) + 1
+            self._memory(st, most, f"AMOUNT = {amount!r} of the region may need up to {most} discs; ")
+            self.hi = self.hi + most if self.nball is None else min(self.hi + most, self.nball)
+            if self.nball is not None and self.lo >= self.nball:
+                self._room(st, 1)
+        self.types.setdefault(t, set()).add("radius")
+        self.disc_types.add(t)
+
+    def do_compact(self, st, v):
+        self._cycling(st)
+
     def do_servo(self, st, v):
         from balldem.model.servo import DEFAULT_WALLS
 
+        self.servo = True
         if not self.known:  # after RESTART from a file: its walls are not followed here
             return
         if not any(all(n in self.walls for n in names) for names in DEFAULT_WALLS):
@@ -312,5 +373,13 @@ def _form_count(v) -> int:
 
 GO_NEEDS_BOUNDARY = ("there is no stress-controlled boundary to load: GO needs HORIZONTALLY CONSTRAINED DISCS and "
                      "VERTICALLY CONSTRAINED DISCS (or PLATTEN) first (thesis 7.3.2)")
+CELL_NEEDS_PERIODIC = "there is no periodic cell to control: CELL needs PERIODIC directly after START"
+REACH_NEEDS_CONTROL = ("there is no control with a target to reach: REACH needs CELL (in a periodic cell) or SERVO "
+                       "before it")
+#: commands refused in a periodic cell, with what the cell has not
+PERIODIC_REFUSED = {"DEFWALL": "walls", "PLATTEN": "platens", "SERVO": "servo-controlled walls",
+                    "HORIZONTALLY": "stress-controlled boundary discs", "VERTICALLY": "stress-controlled boundary discs",
+                    "GO": "stress-controlled boundary (GO loads constrained discs; use CELL and CYCLE)",
+                    "XGRAVITY": "gravity", "YGRAVITY": "gravity"}
 PLATTEN_NEEDS_DISCS = ("there are no horizontally constrained discs to keep the cell stress CONSTS on: PLATTEN "
                        "needs HORIZONTALLY CONSTRAINED DISCS first (thesis 7.3.2)")

@@ -214,6 +214,43 @@ def _window(v):
         return f"needs XL < XU and YL < YU (or all zero), got {' '.join(map(str, win))}"
     return None
 
+_CELL_MODES = ("STRESS", "RATE")
+#: GENERATE's distributions: the word and the class of balldem.generate that it is
+_DISTRIBUTIONS = ("UNIFORM", "AREA", "LOGNORMAL")
+
+
+def _cell_values(v):
+    held = [v[k] for c, k in (("CXX", "XX"), ("CYY", "YY"), ("CXY", "XY")) if v.get(c) == "STRESS"]
+    if held and all(h == 0 for h in held) and v.get("SCALE") is None:
+        return ("every held stress is 0: give SCALE, the stress TOLERANCE is a fraction of (CXX XX CYY YY "
+                "CXY XY GAIN TOLERANCE NWINDOW EMAX SCALE)")
+    return None
+
+
+def _generate_values(v):
+    if v["DIST"] in ("UNIFORM", "AREA") and not v["B"] > v["A"]:
+        return f"{v['DIST']}: B (the largest radius) must be greater than A (the smallest), got A = {v['A']!r}, " \
+               f"B = {v['B']!r}"
+    amount = v["AMOUNT"]
+    if amount >= 1 and amount != int(amount):
+        return f"AMOUNT must be a whole number of discs (1 or more) or a solid fraction below 1, got {amount!r}"
+    if amount >= 1 and amount > 100_000_000:
+        return f"AMOUNT = {amount!r} discs is too many (at most 100000000 in one GENERATE)"
+    if v["XL"] is not None:
+        box = _box(v)
+        if box:
+            return box
+    return None
+
+
+def _compact_values(v):
+    if v["TARGET"] == "FRACTION" and not v["VALUE"] < 1:
+        return f"a solid fraction must be below 1, got VALUE = {v['VALUE']!r}"
+    if v["TOL"] is not None and v["TARGET"] == "STRESS" and not v["TOL"] < 1:
+        return f"TOL is relative for STRESS and must be below 1, got {v['TOL']!r}"
+    return None
+
+
 COMMANDS: tuple[Command, ...] = (
     Command(
         "START", "begin a new run: the working space and the limits", "appendix B; 6.2",
@@ -559,6 +596,153 @@ COMMANDS: tuple[Command, ...] = (
         call=_call("set_servo", SX="stress", SY="stress", GAIN="gain", VMAX="max_velocity",
                    report=lambda m, v, r: "servo walls " + ", ".join(
                        f"{nm} {t:.6g}" for nm, t in zip(m.servo.names, m.servo.target)))),
+    Command(
+        "PERIODIC", "make the working space a periodic cell", "none (issue 12; YADE's periodic cell)",
+        extension=True,
+        doc="A balldem addition, with no values; it must follow START directly (the command after "
+            "START's heading line).  The working space W × H of START becomes a periodic cell, first the "
+            "rectangle 0 ≤ x ≤ W, 0 ≤ y ≤ H: a disc leaving it through one side enters through the other "
+            "and discs touch across its sides (the minimum image), so the sample has no boundary at all.  "
+            "The cell deforms homogeneously under the control of CELL (held at its shape until then).  "
+            "Walls (DEFWALL, PLATTEN), stress-controlled boundary discs (HORIZONTALLY, VERTICALLY "
+            "CONSTRAINED DISCS, GO), SERVO and gravity do not exist in a periodic cell and are refused "
+            "before the deck runs.  Why a command of its own rather than a sixth value of START: START "
+            "stays appendix B's, so that every BALL deck keeps its meaning, and a cell is decided once, "
+            "before anything is in it, exactly as `Model(..., periodic=True)` is — hence 'directly after "
+            "START'.  In a periodic run `cell.csv` gets a row after every CYCLE and REACH (and every "
+            "RECORD N cycles): the cell's strains, stress and matrix (docs/deck/outputs.md).  See "
+            "`balldem.model.cell` and docs/periodic.md.",
+        example="PERIODIC",
+        python="model = balldem.Model(W, H, max_discs=NBALL, max_walls=NWALL, periodic=True)"),
+    Command(
+        "CELL", "the periodic cell's control: each of xx, yy, xy held at a stress or at a strain rate",
+        "none (issue 12; YADE's PeriTriaxController)",
+        (_p("CXX", "word", "what xx is given: STRESS (held at a stress) or RATE (a strain rate)", _CELL_MODES),
+         _p("XX", "real", "σxx to hold (compression positive), or the strain rate ε̇xx (compression positive, "
+                          "1/time)"),
+         _p("CYY", "word", "what yy is given: STRESS or RATE", _CELL_MODES),
+         _p("YY", "real", "σyy to hold or ε̇yy, as XX"),
+         _p("CXY", "word", "what xy is given: STRESS or RATE (default RATE 0: no shear)", _CELL_MODES),
+         _p("XY", "real", "σxy to hold or the shear strain rate ε̇xy (tensorial), as XX"),
+         _p("GAIN", "real", "fraction of the stress error removed per step (default 0.5)", check="below1"),
+         _p("TOLERANCE", "real", "a held stress is within tolerance when |σ − target| ≤ TOLERANCE × the "
+                                 "largest target magnitude (default 0.001)", check="positive"),
+         _p("NWINDOW", "int", "cycles every held stress must stay within tolerance to be reached (default "
+                              "100)", check="min1"),
+         _p("EMAX", "real", "cap on the cell's strain rate, 1/time (default: opposite sides approach by 0.001 "
+                            "of the smallest radius per step)", check="positive"),
+         _p("SCALE", "real", "the stress TOLERANCE is a fraction of, instead of the largest target (needed "
+                             "when every held stress is 0)", check="positive")),
+        optional=7, counts=(4, 6, 7, 8, 9, 10, 11), extension=True, check=_cell_values,
+        doc="A balldem addition: the mixed control of the periodic cell (PERIODIC), component by component "
+            "as YADE's PeriTriaxController: each of xx, yy and xy either holds a stress (STRESS) or has its "
+            "strain rate prescribed (RATE), compression positive for both; xy left out is RATE 0.  A held "
+            "component moves the cell at L = GAIN·(σ − σ_target)/(K Δt), K the affine stiffness of the "
+            "contacts for that component, so the control is stable for any packing without tuning, and "
+            "capped at EMAX.  The stress is the Love–Weber average over the cell area (thesis eq. 4.13; "
+            "`balldem.measure.stress_tensor`).  The control acts from the next cycle, as CYCLE and REACH "
+            "run; REACH cycles until every held stress has been within tolerance for NWINDOW cycles.  Each "
+            "CELL replaces the whole control (a component not given a stress again has strain rate 0).  "
+            "Examples: isotropic consolidation `CELL STRESS 4000 STRESS 4000`; compression at constant "
+            "lateral stress `CELL STRESS 4000 RATE 1E-3`; simple shear at constant volume rate "
+            "`CELL RATE 0 RATE 0 RATE 1E-3`.  The control is kept in the restart file; see "
+            "`balldem.model.cell`.",
+        example="CELL\nSTRESS 4000.0 STRESS 4000.0",
+        python="model.set_cell_control(stress={'xx': XX, ...}, strain_rate={...}, gain=GAIN, "
+               "tolerance=TOLERANCE, window=NWINDOW, max_strain_rate=EMAX, stress_scale=SCALE) "
+               "(each component in stress when its word is STRESS, in strain_rate when RATE)"),
+    Command(
+        "REACH", "cycle until the boundary control has reached its target", "none (issue 12)",
+        (_p("NMAX", "int", "most cycles to run", check="min0"),
+         _p("NCHECK", "int", "cycles between checks of the control (default 100)", check="min1")),
+        optional=1, extension=True,
+        doc="A balldem addition: runs cycles in chunks of NCHECK (the last one shorter, so at most NMAX in "
+            "all) until the control says its target is reached: in a periodic cell CELL's (every held "
+            "stress within its tolerance for NWINDOW cycles, `Model.cell_reached`), otherwise SERVO's "
+            "(every servo wall within its tolerance, `Model.servo_reached`).  Checked before every chunk, "
+            "so REACH runs no cycle when the target is reached already.  The log says whether it was "
+            "reached and after how many cycles; a target not reached in NMAX cycles is not an error (the "
+            "log says so and the deck goes on).  A row is added to the total contacts file (and, in a "
+            "periodic cell, to `cell.csv`).  It needs CELL or SERVO before it.",
+        example="REACH\n100000 100",
+        python="while not model.cell_reached and done < NMAX: model.cycle(min(NCHECK, NMAX - done)); "
+               "done += ... (model.servo_reached for SERVO)"),
+    Command(
+        "GENERATE", "a polydisperse assembly placed at random without overlap",
+        "none (issue 12; PFC's ball generate, random sequential addition)",
+        (_p("DIST", "word", "the radius distribution: UNIFORM (by radius), AREA (uniform by area fraction) "
+                            "or LOGNORMAL", _DISTRIBUTIONS),
+         _p("A", "real", "UNIFORM, AREA: the smallest radius; LOGNORMAL: the median radius", check="positive"),
+         _p("B", "real", "UNIFORM, AREA: the largest radius; LOGNORMAL: σ of ln r", check="positive"),
+         _p("AMOUNT", "real", "the number of discs (1 or more, a whole number) or, below 1, the solid "
+                              "fraction Σπr²/area to fill", check="positive"),
+         _p("ISEED", "int", "seed of the random number generator", check="min0"),
+         ITYPE,
+         _p("XL", "real", "region left (default: the whole working space or cell)"),
+         _p("XU", "real", "region right"), _p("YL", "real", "region bottom"), _p("YU", "real", "region top"),
+         _p("NTRY", "int", "tries of one disc before the placement gives up (default 10000)", check="min1")),
+        optional=5, counts=(6, 10, 11), check=_generate_values, extension=True,
+        doc="A balldem addition (BALL's AUTO stays as it was): radii drawn from the distribution — "
+            "uniform by radius, uniform by area fraction (a straight grading curve: Voivret et al. 2007), "
+            "or lognormal truncated at its 0.1 % and 99.9 % quantiles — sorted largest first and placed at "
+            "uniformly random centres until each overlaps nothing, wholly inside the region XL ≤ x ≤ XU, "
+            "YL ≤ y ≤ YU (default the working space, in a periodic cell the cell), avoiding the discs that "
+            "exist.  AMOUNT discs are placed, or as many as fill the solid fraction AMOUNT of the region.  "
+            "The type needs a density and no discs yet: its radius becomes the smallest radius placed, each "
+            "disc keeps its own radius and mass; do not give the type a RADIUS or DENSITY afterwards.  The "
+            "same ISEED gives the same discs bit for bit (NumPy's PCG64).  Random placement jams near a "
+            "solid fraction of 0.55: place loosely (0.3–0.5) and compact (COMPACT, or CELL and REACH, or "
+            "SERVO and REACH).  If a disc finds no room in NTRY tries the run stops, having created "
+            "nothing, with a message saying how many discs fitted.  See `balldem.generate` and "
+            "docs/generate.md.",
+        example="GENERATE\nAREA 0.5 1.0 0.5 7 1",
+        python="balldem.generate.random_placement(model, UniformArea(A, B), n=AMOUNT or "
+               "solid_fraction=AMOUNT, seed=ISEED, type=ITYPE, box=(XL, YL, XU, YU), max_tries=NTRY)"),
+    Command(
+        "COMPACT", "compact the assembly by radius expansion to a solid fraction or a mean stress",
+        "none (issue 12; PFC's radius expansion, Potyondy & Cundall 2004)",
+        (_p("TARGET", "word", "FRACTION (a solid fraction) or STRESS (a mean stress)", ("FRACTION", "STRESS")),
+         _p("VALUE", "real", "the solid fraction Σπr²/area (below 1) or the mean stress (σxx + σyy)/2, "
+                             "compression positive", check="positive"),
+         _p("MUC", "real", "friction of every type during the compaction, restored after (default: the "
+                           "friction is left as it is)", check="nonnegative"),
+         _p("NRELAX", "int", "cycles after each growth step (default 100)", check="min1"),
+         _p("TOL", "real", "tolerance: absolute for FRACTION (default 0.0001), relative for STRESS (default "
+                           "0.02)", check="positive")),
+        optional=3, check=_compact_values, extension=True,
+        doc="A balldem addition: PFC's radius expansion — every disc's radius is multiplied by a common "
+            "factor in steps of at most 0.5 %, with NRELAX cycles between steps, until the solid fraction or "
+            "the mean stress over the working space (in a periodic cell, over the cell) reaches VALUE; then "
+            "the assembly is settled.  With MUC every type's friction is MUC during the compaction and "
+            "restored after, and the assembly is brought back to the target with its own friction (the "
+            "standard route to dense states).  Local damping 0.7 acts during the compaction only.  The "
+            "discs need walls around them (DEFWALL, along the edges of the working space, whose area the "
+            "measurements are over) or a periodic cell.  The log gives what was reached, the cycles and "
+            "steps; a target not reached (jammed, too many steps) is said in the log, not an error.  "
+            "To compact by moving the boundary instead: SERVO (walls) or CELL (periodic cell) and REACH.  "
+            "See `balldem.generate.expand_radii` and docs/generate.md.",
+        example="COMPACT\nSTRESS 1000.0 0.0",
+        python="balldem.generate.expand_radii(model, target_solid_fraction=VALUE or target_stress=VALUE, "
+               "compaction_friction=MUC, relax_cycles=NRELAX, tolerance=TOL)"),
+    Command(
+        "FABRIC", "print the fabric: fabric tensor, anisotropies, coordination, sliding fraction",
+        "none (issue 12; Satake 1982, Rothenburg & Bathurst 1989, Thornton 2000)",
+        (_p("IWALL", "int", "1: count the disc–wall contacts too (default 0: disc–disc contacts only)",
+            check="flag"),),
+        optional=1, extension=True,
+        doc="A balldem addition, like PRINT: writes to the log, and as a row of `fabric.csv`, the "
+            "microstructure of the contacts carrying force (`balldem.measure.fabric.microstructure`): their "
+            "number, the mean coordination Z = 2C/N and Thornton's mechanical coordination (rattlers, the "
+            "discs with fewer than two contacts, left out), the rattlers, the sliding fraction, the "
+            "contact-normal fabric tensor φ = <n n> with its anisotropy a = 2(φ₁ − φ₂) and direction "
+            "(Satake 1982; Rothenburg & Bathurst 1989: 0 isotropic, 2 all normals along one line), the "
+            "normal-force-weighted fabric's anisotropy, Rothenburg & Bathurst's force anisotropies a_n and "
+            "a_t with their estimate of (σ₁ − σ₂)/(σ₁ + σ₂), and the number of force chains "
+            "(`balldem.measure.force_chains`).  A hexagonal packing in a periodic cell has φ = ½ I, a = 0.  "
+            "Definitions: docs/measurements.md, 'Fabric and force chains'.",
+        example="FABRIC",
+        python="balldem.measure.fabric.microstructure(model, walls=bool(IWALL)); "
+               "balldem.measure.fabric_tensor(model, weighted=True)"),
 )
 
 BY_NAME = {c.name: c for c in COMMANDS}

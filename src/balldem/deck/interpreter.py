@@ -30,8 +30,8 @@ import numpy as np
 from balldem.deck.commands import COMMANDS, PROPERTY_COMMANDS, missing_properties  # noqa: F401 (PROPERTY_COMMANDS: re-exported)
 from balldem.deck.outputs import RESTART_NAME, RunFolder, format_table, os_message
 from balldem.deck.writers import DeckOutputs, InterruptRequested
-from balldem.deck.check import (BYTES_PER_DISC, GO_NEEDS_BOUNDARY, PLATTEN_NEEDS_DISCS,  # noqa: F401
-                                 memory_refusal)
+from balldem.deck.check import (BYTES_PER_DISC, CELL_NEEDS_PERIODIC, GO_NEEDS_BOUNDARY,  # noqa: F401
+                                 PLATTEN_NEEDS_DISCS, REACH_NEEDS_CONTROL, memory_refusal)
 from balldem.deck.parser import SPIN_ALL, Deck, Statement
 from balldem.errors import BallDemError, DeckError, InputError, RestartError
 
@@ -133,6 +133,7 @@ class Interpreter:
         self.restart_written = None
         self.current = None  # the statement running
         self.preloaded = None  # (path, model, state) of the first RESTART, read before the run
+        self.started = None  # START's values
         self.end = None  # where the deck ends: "file:line"
 
     # ------------------------------------------------------------------ running
@@ -190,7 +191,37 @@ class Interpreter:
         self.model.cycle(n, progress=self.progress)
 
     def write_record(self):
+        if self.model.periodic:  # RECORD in a periodic cell: the cell's row (sample_row measures a boundary)
+            self.cell_row("RECORD")
+            return
         self.out.record.write(self.measure())
+
+    def cell_row(self, source) -> dict:
+        """A row of ``cell.csv``: the periodic cell's strains since its reference
+        (compression positive, percent), its stress (``balldem.measure.stress_tensor``
+        over the cell, compression positive) and matrix h; written and returned."""
+        from balldem.measure import contact_count, stress_tensor
+
+        m = self.model
+        e = m.cell_strain()
+        s = stress_tensor(m) if m.n else np.zeros((2, 2))
+        h = m.cell_matrix
+        ndd, _ = contact_count(m) if m.n else (0, 0)
+        row = {"cycle": m.cycles, "time": m.time, "source": source,
+               "strain_xx_pct": 100.0 * float(e["xx"]), "strain_yy_pct": 100.0 * float(e["yy"]),
+               "strain_xy_pct": 100.0 * float(e["xy"]), "volumetric_strain_pct": 100.0 * float(e["volumetric"]),
+               "sigma_xx": float(s[0, 0]), "sigma_yy": float(s[1, 1]), "sigma_xy": 0.5 * float(s[0, 1] + s[1, 0]),
+               "stress_ratio": float(s[1, 1] / s[0, 0]) if s[0, 0] != 0 else math.nan,
+               "h11": float(h[0, 0]), "h12": float(h[0, 1]), "h21": float(h[1, 0]), "h22": float(h[1, 1]),
+               "reached": int(m.cell_reached), "contacts": int(ndd)}
+        self.out.cell.write(row)
+        return row
+
+    def say_cell(self, row):
+        self.say(f"cell: sigma_xx {row['sigma_xx']:.6g}, sigma_yy {row['sigma_yy']:.6g}, sigma_xy "
+                 f"{row['sigma_xy']:.6g}; strains xx {row['strain_xx_pct']:.5g} %, yy {row['strain_yy_pct']:.5g} %, "
+                 f"volumetric {row['volumetric_strain_pct']:.5g} %; "
+                 f"{'reached' if row['reached'] else 'not reached'}")
 
     def measure(self) -> dict:
         """A record row: :func:`balldem.measure.sample_row`, the definitions ``biaxial()``
@@ -308,6 +339,7 @@ class Interpreter:
             if v[name] < 0:
                 raise DeckError(f"{st.where}: START: {name} must not be negative, got {v[name]}")
         self.model = Model(v["W"], v["H"], max_discs=v["NBALL"], max_walls=v["NWALL"], threads=self.threads)
+        self.started = dict(v)  # PERIODIC makes the model again, periodic
         self.state = RunState()
         self.state.heading = st.heading
         self.state.nbox = v["NBOX"]
@@ -351,6 +383,8 @@ class Interpreter:
         ndd, ndw = self.contacts_row("CYCLE")
         self.say(f"{n} cycles in {time.perf_counter() - t0:.3g} s; cycle {self.model.cycles}, "
                  f"time {self.model.time:.6g}; {ndd + ndw} non-zero contacts")
+        if self.model.periodic:
+            self.say_cell(self.cell_row("CYCLE"))
 
     def do_auto(self, st):
         v = st.values
@@ -572,3 +606,201 @@ class Interpreter:
         if n:
             self.out.record  # create the file now
         self.outputs.attach(self.model)
+
+    # ------------------------------------------------------------------ balldem additions (issue 12)
+    def refusal(self, st, exc, params) -> DeckError:
+        """A model or generator error of a command without a table call, as the deck's
+        message: the argument named by the error (``params``: API argument -> deck
+        parameters), else :func:`deck_message`."""
+        if isinstance(exc, InputError) and exc.argument in params and exc.reason is not None:
+            text = f"{params[exc.argument]} {exc.reason}"
+        else:
+            text = deck_message(exc, st)
+        return DeckError(f"{st.where}: {st.name}: {text}")
+
+    def do_periodic(self, st):
+        from balldem.model.model import Model
+
+        v = self.started
+        if v is None or self.model.n or len(self.model.walls):  # the deck check refuses it before the run
+            raise DeckError(f"{st.where}: PERIODIC: must follow START directly")
+        self.outputs.detach()
+        self.model = Model(v["W"], v["H"], max_discs=v["NBALL"], max_walls=v["NWALL"], threads=self.threads,
+                           periodic=True)
+        self.outputs.attach(self.model)
+        self.say(f"the working space is a periodic cell, {v['W']} x {v['H']} at the origin; it holds its shape "
+                 "until CELL")
+
+    CELL_COMPONENTS = (("xx", "CXX", "XX"), ("yy", "CYY", "YY"), ("xy", "CXY", "XY"))
+    CELL_OPTIONS = (("GAIN", "gain"), ("TOLERANCE", "tolerance"), ("NWINDOW", "window"),
+                    ("EMAX", "max_strain_rate"), ("SCALE", "stress_scale"))
+
+    @classmethod
+    def cell_arguments(cls, values) -> dict:
+        """The keyword arguments of ``Model.set_cell_control`` that CELL's ``values`` are."""
+        stress, rate = {}, {}
+        for comp, mode, value in cls.CELL_COMPONENTS:
+            if values.get(mode) is not None:
+                (stress if values[mode] == "STRESS" else rate)[comp] = values[value]
+        kw = {"stress": stress, "strain_rate": rate}
+        for param, arg in cls.CELL_OPTIONS:
+            if values.get(param) is not None:
+                kw[arg] = values[param]
+        return kw
+
+    def do_cell(self, st):
+        if not self.model.periodic:
+            raise DeckError(f"{st.where}: CELL: {CELL_NEEDS_PERIODIC}")
+        kw = self.cell_arguments(st.values)
+        params = {arg: p for p, arg in self.CELL_OPTIONS}
+        params.update({f"stress[{c!r}]": v for c, _, v in self.CELL_COMPONENTS})
+        params.update({f"strain_rate[{c!r}]": v for c, _, v in self.CELL_COMPONENTS})
+        try:
+            self.model.set_cell_control(**kw)
+        except InputError as exc:
+            raise self.refusal(st, exc, params) from None
+        c = self.model.cell.control()
+        parts = [f"{k} stress {c['stress'][k]:.6g}" if k in c["stress"] else f"{k} strain rate {c['strain_rate'][k]:.6g}"
+                 for k, _, _ in self.CELL_COMPONENTS]
+        cap = "the default cap" if c["max_strain_rate"] is None else f"cap {c['max_strain_rate']:.6g}"
+        self.say(f"cell control: {', '.join(parts)}; gain {c['gain']:.6g}, tolerance {c['tolerance']:.6g} for "
+                 f"{c['window']} cycles, {cap}")
+
+    def do_reach(self, st):
+        v = st.values
+        nmax, ncheck = v["NMAX"], v["NCHECK"] if v["NCHECK"] is not None else 100
+        m = self.model
+        if m.periodic:
+            what, reached = "the cell's held stresses", (lambda: m.cell_reached)
+        elif m.servo.active:
+            what, reached = "the servo walls' stresses", (lambda: m.servo_reached)
+        else:
+            raise DeckError(f"{st.where}: REACH: {REACH_NEEDS_CONTROL}")
+        t0 = time.perf_counter()
+        done = 0
+        while not reached() and done < nmax:
+            k = min(ncheck, nmax - done)
+            self.cycle(k)
+            done += k
+        ndd, ndw = self.contacts_row("REACH")
+        ok = reached()
+        self.say(f"{what} {'reached their targets' if ok else 'did NOT reach their targets'} after {done} cycles "
+                 f"({time.perf_counter() - t0:.3g} s); cycle {m.cycles}, time {m.time:.6g}; {ndd + ndw} non-zero "
+                 "contacts" + ("" if ok else f" (at most NMAX = {nmax} cycles)"))
+        if m.periodic:
+            self.say_cell(self.cell_row("REACH"))
+        else:
+            self.say("servo walls: " + ", ".join(f"{nm} {s:.6g} (target {t:.6g})" for nm, s, t in zip(
+                m.servo.names, m.servo_stress(), m.servo.target)))
+
+    def distribution(self, v):
+        """GENERATE's radius distribution (:mod:`balldem.generate.distributions`)."""
+        from balldem.generate import LogNormal, UniformArea, UniformRadius
+
+        return {"UNIFORM": UniformRadius, "AREA": UniformArea, "LOGNORMAL": LogNormal}[v["DIST"]](v["A"], v["B"])
+
+    @staticmethod
+    def generate_arguments(v) -> dict:
+        """``random_placement``'s keyword arguments that GENERATE's values are (but the
+        distribution)."""
+        amount = v["AMOUNT"]
+        kw = {"n": int(amount)} if amount >= 1 else {"solid_fraction": amount}
+        kw.update(seed=v["ISEED"], type=v["ITYPE"])
+        if v["XL"] is not None:
+            kw["box"] = (v["XL"], v["YL"], v["XU"], v["YU"])
+        if v["NTRY"] is not None:
+            kw["max_tries"] = v["NTRY"]
+        return kw
+
+    def do_generate(self, st):
+        from balldem.generate import PlacementShortfall, random_placement
+
+        v = st.values
+        m = self.model
+        if m.periodic and not np.array_equal(m.cell_matrix, np.diag([m.width, m.height])):
+            raise DeckError(f"{st.where}: GENERATE: the periodic cell has deformed since START; GENERATE places "
+                            "discs in the cell as START made it (before any cycle under CELL)")
+        kw = self.generate_arguments(v)
+        if "n" in kw:
+            too_many = memory_refusal(m.n + kw["n"])
+            if too_many:
+                raise DeckError(f"{st.where}: GENERATE: AMOUNT = {kw['n']} discs; {too_many}")
+        params = {"n": "AMOUNT", "solid_fraction": "AMOUNT", "seed": "ISEED", "type": "ITYPE",
+                  "box": "XL XU YL YU", "distribution": "DIST A B", "rmin": "A", "rmax": "B", "median": "A",
+                  "sigma": "B"}
+        try:
+            dist = self.distribution(v)
+            placed = random_placement(m, dist, **kw)
+        except PlacementShortfall as exc:
+            raise DeckError(
+                f"{st.where}: GENERATE: random placement stopped: disc {exc.placed + 1} of {exc.requested} "
+                f"(radius {exc.radius:.6g}, largest first) found no room in NTRY = {exc.max_tries} tries; "
+                f"{exc.placed} discs would fit, solid fraction {exc.solid_fraction:.4f} of the "
+                f"{exc.target_solid_fraction:.4f} asked for; nothing was created.  Random placement jams near "
+                "0.55: ask for less (a smaller AMOUNT) and compact (COMPACT), or raise NTRY") from None
+        except InputError as exc:
+            raise self.refusal(st, exc, params) from None
+        x0, y0, x1, y1 = placed.box
+        self.say(f"{placed.n} discs placed (discs {placed.numbers[0]} to {placed.numbers[-1]}) in "
+                 f"{x0:.6g} <= x <= {x1:.6g}, {y0:.6g} <= y <= {y1:.6g}: {dist.describe()}; radii "
+                 f"{placed.r.min():.6g} to {placed.r.max():.6g}, solid fraction {placed.solid_fraction:.4f}, "
+                 f"{placed.tries} tries" if placed.n else "no discs placed")
+
+    def do_compact(self, st):
+        from balldem.generate import expand_radii
+
+        v = st.values
+        kw = {"target_solid_fraction" if v["TARGET"] == "FRACTION" else "target_stress": v["VALUE"]}
+        if v["MUC"] is not None:
+            kw["compaction_friction"] = v["MUC"]
+        if v["NRELAX"] is not None:
+            kw["relax_cycles"] = v["NRELAX"]
+        if v["TOL"] is not None:
+            kw["tolerance"] = v["TOL"]
+        params = {"target_solid_fraction": "VALUE", "target_stress": "VALUE", "compaction_friction": "MUC",
+                  "relax_cycles": "NRELAX", "tolerance": "TOL"}
+        t0 = time.perf_counter()
+        try:
+            res = expand_radii(self.model, **kw)
+        except InputError as exc:
+            raise self.refusal(st, exc, params) from None
+        ndd, ndw = self.contacts_row("COMPACT")
+        self.say(f"{res.message}{'' if res.reached else ' (NOT reached)'}: solid fraction {res.solid_fraction:.5g}, "
+                 f"mean stress {res.mean_stress:.6g}, radii x {res.factor:.6g} in {res.steps} steps and "
+                 f"{res.cycles} cycles ({time.perf_counter() - t0:.3g} s); unbalanced force ratio "
+                 f"{res.unbalanced_ratio:.3g}; cycle {self.model.cycles}; {ndd + ndw} non-zero contacts")
+        if self.model.periodic:
+            self.cell_row("COMPACT")
+
+    def do_fabric(self, st):
+        from balldem.measure import fabric_tensor
+        from balldem.measure.fabric import microstructure
+
+        walls = bool(st.values["IWALL"])
+        m = self.model
+        ms = microstructure(m, walls=walls)
+        fw = fabric_tensor(m, walls=walls, weighted=True)
+        f, fa = ms.fabric, ms.forces
+        row = {"cycle": m.cycles, "time": m.time, "walls": int(walls), "contacts": ms.contacts,
+               "coordination": ms.coordination, "mechanical_coordination": ms.mechanical_coordination,
+               "rattlers": ms.rattlers, "sliding_fraction": ms.sliding_fraction,
+               "phi_xx": float(f.tensor[0, 0]), "phi_yy": float(f.tensor[1, 1]), "phi_xy": float(f.tensor[0, 1]),
+               "anisotropy": f.anisotropy, "direction_deg": f.direction_deg,
+               "weighted_anisotropy": fw.anisotropy, "weighted_direction_deg": fw.direction_deg,
+               "a_n": fa.a_n, "theta_n_deg": fa.theta_n_deg, "a_t": fa.a_t, "theta_t_deg": fa.theta_t_deg,
+               "stress_ratio_estimate": fa.stress_ratio_estimate, "force_chains": ms.force_chains,
+               "force_chain_fraction": ms.force_chain_fraction}
+        self.out.fabric.write(row)
+        kind = "disc-disc and disc-wall" if walls else "disc-disc"
+        self.say(f"fabric at cycle {m.cycles}: {ms.contacts} {kind} contacts carrying force, coordination "
+                 f"{ms.coordination:.5g}, mechanical coordination {ms.mechanical_coordination:.5g} "
+                 f"({ms.rattlers} rattlers), sliding fraction {ms.sliding_fraction:.4g}")
+        self.say(format_table(("", "phi_xx", "phi_yy", "phi_xy", "anisotropy a", "direction_deg"), [
+            ["contact normals", row["phi_xx"], row["phi_yy"], row["phi_xy"], f.anisotropy, f.direction_deg],
+            ["force-weighted", float(fw.tensor[0, 0]), float(fw.tensor[1, 1]), float(fw.tensor[0, 1]),
+             fw.anisotropy, fw.direction_deg]]).rstrip())
+        self.say(f"force anisotropies a_n {fa.a_n:.5g} ({fa.theta_n_deg:.4g} deg), a_t {fa.a_t:.5g} "
+                 f"({fa.theta_t_deg:.4g} deg); (s1 - s2)/(s1 + s2) from a, a_n, a_t: "
+                 f"{fa.stress_ratio_estimate:.5g}; {ms.force_chains} force chains "
+                 f"({ms.force_chain_fraction:.3g} of the discs)")
+

@@ -9,6 +9,8 @@ file              BALL channel                      contents
 ``summary.csv``   5 stress-ratio/strain summary     one row per GO
 ``plots/``        7 plot file                       the pictures of PLOT
 ``record.csv``    9 full record                     one row every RECORD cycles
+``cell.csv``      —                                 periodic cell: after each CYCLE and REACH, every RECORD cycles
+``fabric.csv``    —                                 one row per FABRIC
 ``restart.npz``   10 restart                        exact restart file (STOP, end of deck, interruption)
 ``dump-*.csv``    —                                 DUMP: full state of discs
 ================  ================================  ======================================================
@@ -43,7 +45,7 @@ TEMP_PATTERN = f".{RESTART_NAME}.*.tmp"  # balldem.atomic's temporary files of t
 LOG_NAME = "log.txt"
 #: the files a run writes (removed by ``overwrite``), and the patterns of the numbered ones
 OUTPUT_NAMES = (LOG_NAME, "contacts.csv", "history.csv", "summary.csv", "record.csv", "summary.columns.json",
-                "record.columns.json", RESTART_NAME)
+                "record.columns.json", "cell.csv", "fabric.csv", RESTART_NAME)
 OUTPUT_PATTERNS = ("dump-*.csv", "*.previous.csv")
 PLOT_PATTERNS = ("plot-*.png", "plot-*.pdf", "plot-*.svg")
 
@@ -61,6 +63,15 @@ RECORD_COLUMNS = ("cycle", "time", "axial_strain_pct", "lateral_strain_pct", "vo
                   "stress_ratio_contacts", "stress_ratio_interior", "platen_force", "drag_ratio",
                   "disc_contacts", "wall_contacts", "contacts", "kinetic_energy")
 SUMMARY_COLUMNS = ("go", "ncycles", "hstress", "vstress") + RECORD_COLUMNS
+#: the periodic cell (PERIODIC, CELL): strains since the reference cell, the cell stress, the matrix h
+CELL_COLUMNS = ("cycle", "time", "source", "strain_xx_pct", "strain_yy_pct", "strain_xy_pct", "volumetric_strain_pct",
+                "sigma_xx", "sigma_yy", "sigma_xy", "stress_ratio", "h11", "h12", "h21", "h22", "reached",
+                "contacts")
+#: FABRIC: balldem.measure.fabric.microstructure and the force-weighted fabric
+FABRIC_COLUMNS = ("cycle", "time", "walls", "contacts", "coordination", "mechanical_coordination", "rattlers",
+                  "sliding_fraction", "phi_xx", "phi_yy", "phi_xy", "anisotropy", "direction_deg",
+                  "weighted_anisotropy", "weighted_direction_deg", "a_n", "theta_n_deg", "a_t", "theta_t_deg",
+                  "stress_ratio_estimate", "force_chains", "force_chain_fraction")
 
 
 def _cell(v):
@@ -153,6 +164,8 @@ class RunFolder:
         self._log = None
         self._tables = []
         self._record = None
+        self._cell = None
+        self._fabric = None
         self._append = append
         self.plots = self.path / "plots"
         try:
@@ -245,6 +258,18 @@ class RunFolder:
             self._record = self._table("record.csv", RECORD_COLUMNS)
             self._write_definitions("record", RECORD_COLUMNS)
         return self._record
+
+    @property
+    def cell(self) -> CsvTable:
+        if self._cell is None:  # only in a periodic run
+            self._cell = self._table("cell.csv", CELL_COLUMNS)
+        return self._cell
+
+    @property
+    def fabric(self) -> CsvTable:
+        if self._fabric is None:  # only created when asked for (FABRIC)
+            self._fabric = self._table("fabric.csv", FABRIC_COLUMNS)
+        return self._fabric
 
     def _write_definitions(self, name, columns):
         """``NAME.columns.json`` beside ``NAME.csv``: each column's definition and the

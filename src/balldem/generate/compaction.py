@@ -368,7 +368,8 @@ def expand_radii(model, target_solid_fraction=None, target_stress=None, *, box=N
     target solid fraction or a target mean stress (exactly one).
 
     ``box`` (x0, y0, x1, y1): the region whose area the solid fraction and the
-    stress are over (default the working space; with :func:`box_walls` pass the
+    stress are over (default the working space, or in a periodic model the
+    cell's area det h when the compaction begins; with :func:`box_walls` pass the
     same box).  ``tolerance``: absolute for the solid fraction (default 1e-4),
     relative for the stress (default 0.02).  ``max_growth``: the largest relative
     radius change per step (default 0.005).  ``discs``: the discs that grow
@@ -379,8 +380,11 @@ def expand_radii(model, target_solid_fraction=None, target_stress=None, *, box=N
     if (target_solid_fraction is None) == (target_stress is None):
         raise InputError(argument="target_solid_fraction", reason=f"or target_stress: give exactly one, got "
                          f"{target_solid_fraction!r} and {target_stress!r}")
-    x0, y0, x1, y1 = _box((0.0, 0.0, model.width, model.height) if box is None else box)
-    area = (x1 - x0) * (y1 - y0)
+    if box is None and getattr(model, "periodic", False):
+        area = model.cell.area  # a periodic cell: its area now (det h), whatever its shape
+    else:
+        x0, y0, x1, y1 = _box((0.0, 0.0, model.width, model.height) if box is None else box)
+        area = (x1 - x0) * (y1 - y0)
     if target_solid_fraction is not None:
         target = SolidFractionTarget(target_solid_fraction, area, 1e-4 if tolerance is None else tolerance)
     else:
