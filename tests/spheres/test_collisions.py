@@ -134,18 +134,21 @@ def test_shear_force_turns_with_a_rigid_rotation_of_the_pair():
 
 
 def test_shear_force_twists_with_the_mean_spin_about_the_normal():
-    """Both spheres spinning at ω about the normal (x) and not moving: the contact twists
-    rigidly, so the shear force must turn about n at ω and keep its size (the twist term)."""
+    """Both spheres spinning at ω about the normal n (nearly x) and not moving: the contact
+    twists rigidly, so the shear force must turn about n at ω and keep its size (the twist
+    term).  (About x exactly the contact points would slip past each other at 2aω × n.)"""
     m = _stressed_pair()
     n0, f0 = _state(m)
     omega = math.sqrt(KN / MASS) / 50
     steps = int(round((math.pi / 3) / (omega * m.timestep)))
     for _ in range(steps):
-        _hold(m, [0.0, 0.0, 0.0], [omega, 0.0, 0.0])
+        # about the current normal: the one-step lag of _hold lets the pair drift a little
+        _hold(m, [0.0, 0.0, 0.0], omega * _state(m)[0])
         m.cycle(1)
     n1, f1 = _state(m)
     ang = steps * omega * m.timestep
-    rot = np.array([[1, 0, 0], [0, math.cos(ang), -math.sin(ang)], [0, math.sin(ang), math.cos(ang)]])
+    k = np.array([[0, -n0[2], n0[1]], [n0[2], 0, -n0[0]], [-n0[1], n0[0], 0]])
+    rot = np.eye(3) + math.sin(ang) * k + (1 - math.cos(ang)) * k @ k  # Rodrigues, about n0
     assert np.allclose(n1, n0, atol=1e-6)  # (the pair stays put but for the one-step lag of _hold)
     assert np.linalg.norm(f1 - rot @ f0) < 1e-2 * np.linalg.norm(f0)
     assert np.linalg.norm(f1) == pytest.approx(np.linalg.norm(f0), rel=1e-3)
