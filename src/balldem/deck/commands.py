@@ -659,14 +659,14 @@ COMMANDS: tuple[Command, ...] = (
         doc="A balldem addition: runs cycles in chunks of NCHECK (the last one shorter, so at most NMAX in "
             "all) until the control says its target is reached: in a periodic cell CELL's (every held "
             "stress within its tolerance for NWINDOW cycles, `Model.cell_reached`), otherwise SERVO's "
-            "(every servo wall within its tolerance, `Model.servo_reached`).  Checked before every chunk, "
+            "(every servo wall within its tolerance, `Model.servo_reached()`).  Checked before every chunk, "
             "so REACH runs no cycle when the target is reached already.  The log says whether it was "
             "reached and after how many cycles; a target not reached in NMAX cycles is not an error (the "
             "log says so and the deck goes on).  A row is added to the total contacts file (and, in a "
             "periodic cell, to `cell.csv`).  It needs CELL or SERVO before it.",
         example="REACH\n100000 100",
         python="while not model.cell_reached and done < NMAX: model.cycle(min(NCHECK, NMAX - done)); "
-               "done += ... (model.servo_reached for SERVO)"),
+               "done += ... (model.servo_reached() for SERVO)"),
     Command(
         "GENERATE", "a polydisperse assembly placed at random without overlap",
         "none (issue 12; PFC's ball generate, random sequential addition)",

@@ -673,7 +673,7 @@ class Interpreter:
         if m.periodic:
             what, reached = "the cell's held stresses", (lambda: m.cell_reached)
         elif m.servo.active:
-            what, reached = "the servo walls' stresses", (lambda: m.servo_reached)
+            what, reached = "the servo walls' stresses", m.servo_reached
         else:
             raise DeckError(f"{st.where}: REACH: {REACH_NEEDS_CONTROL}")
         t0 = time.perf_counter()
@@ -690,8 +690,9 @@ class Interpreter:
         if m.periodic:
             self.say_cell(self.cell_row("REACH"))
         else:
-            self.say("servo walls: " + ", ".join(f"{nm} {s:.6g} (target {t:.6g})" for nm, s, t in zip(
-                m.servo.names, m.servo_stress(), m.servo.target)))
+            stress = m.servo_stress()
+            self.say("servo walls: " + ", ".join(f"{nm} {stress[nm]:.6g} (target {t:.6g})" for nm, t in zip(
+                m.servo.names, m.servo.target)))
 
     def distribution(self, v):
         """GENERATE's radius distribution (:mod:`balldem.generate.distributions`)."""
