@@ -44,6 +44,30 @@ Every file carries field data ``TimeValue`` (the time ParaView shows),
 ``time`` (model time) and ``cycle``; a biaxial series' files carry
 ``TimeValue``, ``cycle`` and ``axial_strain_pct``.
 
+A periodic model (``Model(..., periodic=True)``) has a fifth part
+(:data:`PERIODIC_PARTS`), and every one of its files carries the field data
+``cell_matrix``, the cell matrix h as one tuple of 4 components (h_xx, h_xy, h_yx,
+h_yy: row by row, the columns of h being the cell vectors a₁, a₂):
+
+cell
+    the cell's parallelogram, corners 0, a₁, a₁ + a₂, a₂, as four line cells (its
+    sides; a closed outline, which ParaView shows over the discs without hiding
+    them); cell data ``side`` (1: from 0 along a₁, 2: along a₂ from a₁, 3, 4 back
+    to 0); field data ``cell_matrix``, ``cell_area`` (det h), ``cell_strain``
+    (xx, yy, xy, volumetric engineering strains since the reference,
+    compression positive, :meth:`balldem.model.cell.PeriodicCell.strain`) and
+    ``cell_stress`` (the Love–Weber cell stress xx, xy, yx, yy,
+    :func:`balldem.measure.stress_tensor`).
+
+In a periodic model the disc centres are written as the model holds them (inside
+the cell after each neighbour rebuild, possibly a little outside between
+rebuilds), and a contact across the cell's edge is drawn **from disc1's centre to
+the image of disc2 that touches it**, disc1 + l (l = ``model.contacts["lx"],
+["ly"]``, the branch vector), never across the whole cell: the contacts part then
+has, after the N disc centres, one extra point per such contact (point data
+``number`` the number of disc2, whose image it is, and ``image`` 1; 0 at the
+centres), and cell data ``branch``, the 3-vector l of every contact.
+
 A biaxial test (thesis chapter 8), from its result: :func:`write_vtk_series`
 writes four parts per snapshot (:data:`PARTS`):
 
@@ -81,12 +105,14 @@ from pathlib import Path
 import numpy as np
 
 from balldem.atomic import atomic_write_path
-from balldem.errors import InputError
+from balldem.errors import BallDemError, InputError
 from balldem.measure import shear_bands as sb
 from balldem.model.validate import real
 
 PARTS = ("discs", "contacts", "horizontal", "platens")
 MODEL_PARTS = ("discs", "contacts", "wall_contacts", "walls")
+#: the parts of a periodic model: :data:`MODEL_PARTS` and the cell
+PERIODIC_PARTS = MODEL_PARTS + ("cell",)
 TIME_KEYS = ("cycle", "strain")
 SERIES_TIME_KEYS = ("time", "cycle")
 COMPRESSIONS = ("zlib", "lz4", "lzma", None)
@@ -313,16 +339,45 @@ def _vec(a, b):
     return np.stack([np.asarray(a, float), np.asarray(b, float), np.zeros(np.shape(a))], 1)
 
 
+def _cell_matrix(model):
+    """The cell matrix of a periodic model (a copy), None otherwise."""
+    if not getattr(model, "periodic", False):
+        return None
+    return np.array(model.cell.h, float)
+
+
+def _cell_part(model, field):
+    """The ``cell`` part of a periodic model (module docstring)."""
+    from balldem.measure.stress import stress_tensor
+
+    h = np.array(model.cell.h, float)
+    corners = np.array([[0.0, 0.0], h[:, 0], h[:, 0] + h[:, 1], h[:, 1]])
+    strain = model.cell.strain()
+    try:
+        stress = stress_tensor(model, area="cell").ravel()
+    except BallDemError:  # e.g. no discs yet: the stress is not known
+        stress = np.full(4, np.nan)
+    return dict(points=corners, lines=np.array([[0, 1], [1, 2], [2, 3], [3, 0]]), cell_data={
+        "side": np.arange(1, 5, dtype=np.int64)}, field_data={
+        **field, "cell_area": np.array([model.cell.area]),
+        "cell_strain": np.array([[strain["xx"], strain["yy"], strain["xy"], strain["volumetric"]]]),
+        "cell_stress": stress.reshape(1, 4)})
+
+
 def model_parts(model, time_value=None):
-    """The four parts of ``model``'s present state (:data:`MODEL_PARTS`) as
-    {part: keyword arguments of :func:`write_polydata`}; field data ``TimeValue``
-    is ``time_value`` (default: the model time)."""
+    """The parts of ``model``'s present state as {part: keyword arguments of
+    :func:`write_polydata`}: the four of :data:`MODEL_PARTS`, and the cell of a
+    periodic model (:data:`PERIODIC_PARTS`, module docstring); field data
+    ``TimeValue`` is ``time_value`` (default: the model time)."""
     _check_model(model)
     d, c, wc, w = model.discs, model.contacts, model.wall_contacts, model.walls
     n = d.shape[0]
     t = float(model.time)
     field = {"TimeValue": np.array([t if time_value is None else float(time_value)]), "time": np.array([t]),
              "cycle": np.array([int(model.cycles)], np.int64)}
+    h = _cell_matrix(model)
+    if h is not None:
+        field["cell_matrix"] = h.reshape(1, 4)
     centres = np.stack([d["x"], d["y"], np.zeros(n)], 1)
     number = d["number"].astype(np.int64)
     if not np.array_equal(number, np.arange(1, n + 1)):
@@ -344,6 +399,16 @@ def model_parts(model, time_value=None):
                         "normal_force": c["fn"], "shear_force": c["fs"], "overlap": c["overlap"],
                         "sliding": c["sliding"], "normal": _vec(c["nx"], c["ny"]),
                         "force_chain": chains.contact_mask(np.c_[c["disc1"], c["disc2"]]).astype(np.int32)})
+    if h is not None:  # a contact across the cell's edge ends at the image of disc2 (module docstring)
+        from balldem.measure.particle_stress import contact_segments
+
+        _, end, crossing = contact_segments(model, c)
+        extra = np.flatnonzero(crossing)
+        contacts["points"] = np.r_[centres, np.c_[end[extra], np.zeros(extra.size)]]
+        contacts["lines"][extra, 1] = n + np.arange(extra.size)
+        contacts["point_data"] = {"number": np.r_[number, c["disc2"][extra].astype(np.int64)],
+                                  "image": np.r_[np.zeros(n, np.int32), np.ones(extra.size, np.int32)]}
+        contacts["cell_data"]["branch"] = _vec(c["lx"], c["ly"])
     names = [str(s) for s in w["name"]]
     wall_no = np.array([names.index(str(s)) + 1 for s in wc["wall"]], np.int64)
     k = wc["disc"].astype(np.int64) - 1
@@ -361,7 +426,10 @@ def model_parts(model, time_value=None):
         "wall": np.arange(1, nw + 1, dtype=np.int64), "name": np.array(names, dtype=str).reshape(nw),
         "type": w["type"].astype(np.int64), "moment": w["moment"], "spin_deg": w["spin_deg"],
         "force": _vec(w["fx"], w["fy"]), "velocity": _vec(w["vx"], w["vy"])})
-    return dict(zip(MODEL_PARTS, (discs, contacts, wall_contacts, walls)))
+    parts = dict(zip(MODEL_PARTS, (discs, contacts, wall_contacts, walls)))
+    if h is not None:
+        parts["cell"] = _cell_part(model, field)
+    return parts
 
 
 def write_model_vtk(model, path, *, compression="zlib"):
@@ -369,8 +437,9 @@ def write_model_vtk(model, path, *, compression="zlib"):
 
     Files: ``<path>_discs.vtp``, ``<path>_contacts.vtp``,
     ``<path>_wall_contacts.vtp``, ``<path>_walls.vtp`` (the parts of the module
-    docstring, from the model's public views) and ``<path>.vtm``, the multiblock
-    index that opens the four together.
+    docstring, from the model's public views), for a periodic model also
+    ``<path>_cell.vtp`` (the cell's outline and matrix), and ``<path>.vtm``, the
+    multiblock index that opens them together.
 
     Parameters
     ----------
@@ -414,7 +483,8 @@ class VtkSeries:
     """A ParaView time series of a model, written frame by frame.
 
     Each call ``series(model)`` writes one frame — ``<stem>_<part>_<k>.vtp``
-    for the parts of :data:`MODEL_PARTS`, k = 000000, 000001, … — into
+    for the parts of :data:`MODEL_PARTS` (:data:`PERIODIC_PARTS`, the cell
+    included, for a periodic model), k = 000000, 000001, … — into
     ``out_dir`` and rewrites ``<stem>.pvd`` atomically (temporary file, then
     rename), so the collection always names complete files.  Use it as a writer
     on a trigger: ``model.attach(VtkSeries("out/vtk"), 1000)``.  A new series

@@ -61,6 +61,13 @@ Coordination
     sliding fraction is :func:`balldem.measure.sliding_fraction`.
 
 A hexagonal packing has φ = ½ I, a = 0 (thesis fig 7.1: normals at 0°, ±60°).
+
+Periodic cells: every measurement here reads only the contact normals (``nx``,
+``ny``, from disc1 to disc2 — in a periodic cell to the image of disc2 that
+touches disc1, i.e. along the branch vector ``lx``, ``ly``), the forces and the
+contacts per disc, never a difference of disc centres, so it holds as it is in a
+periodic cell and does not change when the assembly is translated through it; a
+periodic hexagonal lattice, having no boundary, has φ = ½ I over all its contacts.
 """
 
 from __future__ import annotations

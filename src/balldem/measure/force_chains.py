@@ -23,6 +23,13 @@ states and applies it:
 5. A *force chain* is such a path of at least ``min_length`` discs (3, Peters et
    al.'s "three or more particles").
 
+In a periodic cell the branch direction b of step 3 is that of the contact's
+branch vector (``model.contacts["lx"], ["ly"]``: disc1 to the image of disc2 that
+touches it), not of the difference of the centres, and the particle stresses are
+the periodic ones (:mod:`balldem.measure.particle_stress`), so the chains are the
+same wherever the assembly lies in the cell; a chain may run through the cell's
+sides (its discs, listed in order, then lie on both sides of the cell).
+
 The same criterion reads a biaxial snapshot (:func:`snapshot_force_chains`): the
 snapshot keeps normal forces only, so the shear forces are taken as 0 there and
 the walls (platens) are not counted.
@@ -36,7 +43,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from balldem.errors import InputError
-from balldem.measure.particle_stress import ParticleStress, particle_stress, particle_stress_from_arrays
+from balldem.measure.particle_stress import (
+    ParticleStress, particle_stress, particle_stress_from_arrays, periodic_result,
+)
 
 STRESS_FACTOR = 1.0
 ANGLE_DEG = 45.0
@@ -93,10 +102,12 @@ def _check(stress_factor, angle_deg, min_length):
 
 
 def chains_from_stress(x, y, stress, pairs, *, stress_factor=STRESS_FACTOR, angle_deg=ANGLE_DEG,
-                       min_length=MIN_LENGTH):
+                       min_length=MIN_LENGTH, branch=None):
     """The force chains (module docstring, steps 2–5) from centres ``x``, ``y`` (N,),
     the :class:`ParticleStress` of the discs and the contact pairs (C, 2) of disc
-    numbers.  Returns :class:`ForceChains`."""
+    numbers.  ``branch`` (C, 2): the branch vectors from the first disc of each pair
+    to the second (in a periodic cell to the touching image; default the difference
+    of the centres).  Returns :class:`ForceChains`."""
     sf, ang, ml = _check(stress_factor, angle_deg, min_length)
     x, y = np.asarray(x, float).ravel(), np.asarray(y, float).ravel()
     n = x.size
@@ -111,8 +122,14 @@ def chains_from_stress(x, y, stress, pairs, *, stress_factor=STRESS_FACTOR, angl
         return none
     i, j = pairs[:, 0] - 1, pairs[:, 1] - 1
     sel = high[i] & high[j]
+    if branch is not None:
+        branch = np.asarray(branch, float).reshape(-1, 2)
+        if branch.shape[0] != pairs.shape[0]:
+            raise InputError(f"branch must be ({pairs.shape[0]}, 2), one branch vector per contact pair")
+        bx, by = branch[sel, 0], branch[sel, 1]
     i, j = i[sel], j[sel]
-    bx, by = x[j] - x[i], y[j] - y[i]
+    if branch is None:
+        bx, by = x[j] - x[i], y[j] - y[i]
     b = np.hypot(bx, by)
     bx, by = bx / b, by / b
     d = stress.direction
@@ -174,13 +191,15 @@ def force_chains(model, *, stress_factor=STRESS_FACTOR, angle_deg=ANGLE_DEG, min
     ``stress_factor`` × the mean over the discs, linked where the branch vector is
     within ``angle_deg`` of both discs' major principal directions, in paths of at
     least ``min_length`` discs.  ``walls``: the disc–wall contacts count in the
-    particle stresses (default True).  Returns :class:`ForceChains`."""
+    particle stresses (default True).  In a periodic cell the branch vectors are the
+    contacts' ``lx``, ``ly`` (module docstring).  Returns :class:`ForceChains`."""
     d = model.discs
     c = model.contacts
     c = c[c["fn"] > 0]
     ps = particle_stress(model, walls=walls)
+    branch = np.c_[c["lx"], c["ly"]] if getattr(model, "periodic", False) else None
     return chains_from_stress(d["x"], d["y"], ps, np.c_[c["disc1"], c["disc2"]], stress_factor=stress_factor,
-                              angle_deg=angle_deg, min_length=min_length)
+                              angle_deg=angle_deg, min_length=min_length, branch=branch)
 
 
 def force_chain_mask(model, **kwargs):
@@ -198,7 +217,12 @@ def snapshot_force_chains(result, snapshot, *, stress_factor=STRESS_FACTOR, angl
                           min_length=MIN_LENGTH):
     """The force chains of one snapshot of a biaxial result (positions, contact pairs
     and normal forces; ``result.radius``): the particle stresses from the normal
-    forces alone, the platens not counted (module docstring)."""
+    forces alone, the platens not counted (module docstring).  A snapshot of a test
+    in a periodic cell has no branch vectors and is refused (use
+    :func:`force_chains` on the model)."""
+    if periodic_result(result):
+        raise InputError("result is a test in a periodic cell: its snapshots keep centres but no branch vectors, "
+                         "so contacts across the cell's edge have no direction; use force_chains(model)")
     radius = np.asarray(result.radius, float)
     x, y = np.asarray(snapshot.x, float), np.asarray(snapshot.y, float)
     pairs = np.asarray(snapshot.contact_pairs, np.int64).reshape(-1, 2)

@@ -25,6 +25,18 @@ branch vector l = x₂ − x₁ and with opposite forces,
 exactly, whatever the contact point; with walls the disc–wall terms are those of
 ``stress_sum`` too (lever from the contact point to the centre).
 
+**In a periodic cell** (``Model(..., periodic=True)``) a contact across the cell's
+edge joins disc1 to an image of disc2: the branch vector l is the record's
+(``lx``, ``ly``), not x₂ − x₁, and the contact point (x, y) lies beside one of the
+two centres, not necessarily beside both.  The levers are therefore taken from the
+branch vector: disc1's lever is the contact point minus disc1's centre, reduced to
+its minimum image through the cell (it is shorter than a radius, the cell at least
+six radii across), and disc2's lever is disc1's minus l.  The two levers differ by
+exactly l, so the identity above holds in the cell too: the mean of A_p σ^p over
+the cell area is the cell stress :func:`balldem.measure.stress_tensor` (``area``
+"cell"), and every σ^p is unchanged when the whole assembly is translated through
+the cell.
+
 σ^p is symmetric when the disc's moment is balanced (its antisymmetric part is
 the moment of the contact forces about the centre over A_p); the principal values
 σ₁ ≥ σ₂ (major = most compressive) and the direction of σ₁ are those of the
@@ -78,8 +90,55 @@ def _principal(s):
     return m + r, m - r, theta
 
 
+def minimum_image(vx, vy, h):
+    """The vectors (vx, vy) reduced to their images nearest zero through the cell of
+    matrix ``h`` (2×2, columns the cell vectors): v − h·round(h⁻¹ v).  Exact for
+    any vector shorter than half the smallest width between the cell's opposite
+    sides (any shape of cell)."""
+    h = np.asarray(h, float)
+    vx, vy = np.asarray(vx, float), np.asarray(vy, float)
+    inv = np.linalg.inv(h)
+    k1 = np.rint(inv[0, 0] * vx + inv[0, 1] * vy)
+    k2 = np.rint(inv[1, 0] * vx + inv[1, 1] * vy)
+    return vx - h[0, 0] * k1 - h[0, 1] * k2, vy - h[1, 0] * k1 - h[1, 1] * k2
+
+
+def model_cell(model):
+    """The cell matrix h of a periodic ``model`` (a copy), None for a bounded one."""
+    if not getattr(model, "periodic", False):
+        return None
+    return np.array(model.cell.h, float)
+
+
+def periodic_result(result):
+    """True for the result of a test in a periodic cell: marked ``periodic``, with a
+    ``cell`` matrix, or holding a periodic ``model`` (a PeriodicResult)."""
+    return bool(getattr(result, "periodic", False) or getattr(result, "cell", None) is not None
+                or getattr(getattr(result, "model", None), "periodic", False))
+
+def contact_segments(model, contacts=None):
+    """Where the contact lines of a model are drawn: (start (C, 2), end (C, 2),
+    crossing (C,) bool) for the rows of ``contacts`` (default ``model.contacts``).
+
+    From disc1's centre to disc1 + l, l the branch vector (``lx``, ``ly``): in a
+    bounded model, and for a contact inside a periodic cell, that is disc2's centre;
+    for a contact across the cell's edge (``crossing``) it is the image of disc2 that
+    touches disc1 (:mod:`balldem.io.vtk` draws them so)."""
+    d = model.discs
+    c = model.contacts if contacts is None else contacts
+    i, j = c["disc1"].astype(np.int64) - 1, c["disc2"].astype(np.int64) - 1
+    start = np.c_[d["x"][i], d["y"][i]]
+    h = model_cell(model)
+    if h is None:
+        return start, np.c_[d["x"][j], d["y"][j]], np.zeros(c.shape[0], bool)
+    end = start + np.c_[c["lx"], c["ly"]]
+    gap = np.c_[d["x"][j], d["y"][j]] - end  # 0 or a lattice vector h·k
+    k = np.rint(gap @ np.linalg.inv(h).T)
+    return start, end, np.any(k != 0, axis=1)
+
+
 def particle_stress_from_arrays(x, y, radius, pairs, fn, fs=None, *, contact_points=None, wall_contacts=None,
-                                area=None):
+                                area=None, branch=None, cell=None):
     """Per-disc stresses from arrays (module docstring).
 
     Parameters
@@ -100,6 +159,17 @@ def particle_stress_from_arrays(x, y, radius, pairs, fn, fs=None, *, contact_poi
         the wall to the disc and the forces on the disc along n and t.
     area : (N,) or None
         A_p; default π r².
+    branch : (C, 2) array, optional
+        The branch vectors l from the first disc's centre to the second's (in a
+        periodic cell to the image of the second that touches the first,
+        ``model.contacts["lx"], ["ly"]``); default x₂ − x₁.  When given, n = l/|l|,
+        the default contact point is x₁ + (r₁ − u/2) n with u = r₁ + r₂ − |l|, and
+        the second disc's lever is the first's minus l (module docstring).
+    cell : (2, 2) array, optional
+        The cell matrix h of a periodic cell: the first disc's lever (contact point
+        minus its centre) is reduced to its minimum image (:func:`minimum_image`),
+        so that a contact point given beside either disc, or a centre a little
+        outside the cell, gives the same levers.  Needs ``branch``.
     """
     x, y, radius = (np.asarray(v, float).ravel() for v in (x, y, radius))
     n = x.size
@@ -118,7 +188,12 @@ def particle_stress_from_arrays(x, y, radius, pairs, fn, fs=None, *, contact_poi
     s = np.zeros((n, 2, 2))
     count = np.zeros(n, np.int64)
     i, j = pairs[:, 0] - 1, pairs[:, 1] - 1
-    if i.size:
+    if cell is not None and branch is None:
+        raise InputError("cell needs branch: in a periodic cell the branch vectors (model.contacts['lx'], "
+                         "['ly']) are not the differences of the centres")
+    if branch is not None:
+        _periodic_pair_terms(x, y, radius, i, j, fn, fs, contact_points, branch, cell, s, count)
+    elif i.size:
         dx, dy = x[j] - x[i], y[j] - y[i]
         d = np.hypot(dx, dy)
         if np.any(d == 0):
@@ -155,10 +230,47 @@ def particle_stress_from_arrays(x, y, radius, pairs, fn, fs=None, *, contact_poi
     return ParticleStress(s, area, major, minor, theta, count)
 
 
+def _periodic_pair_terms(x, y, radius, i, j, fn, fs, contact_points, branch, cell, s, count):
+    """Add the disc–disc terms with levers from the branch vectors (module docstring,
+    periodic cell) to ``s`` and ``count``."""
+    b = np.asarray(branch, float).reshape(-1, 2)
+    if b.shape[0] != i.size:
+        raise InputError(f"branch must be ({i.size}, 2), one branch vector per contact pair")
+    if i.size == 0:
+        return
+    bx, by = b[:, 0], b[:, 1]
+    d = np.hypot(bx, by)
+    if np.any(d == 0):
+        raise InputError("a branch vector of a contact is zero (its two discs have the same centre)")
+    ex, ey = bx / d, by / d
+    if contact_points is None:
+        a = radius[i] - 0.5 * (radius[i] + radius[j] - d)
+        v1x, v1y = a * ex, a * ey
+    else:
+        cp = np.asarray(contact_points, float).reshape(-1, 2)
+        if cp.shape[0] != i.size:
+            raise InputError(f"contact_points must be ({i.size}, 2)")
+        v1x, v1y = cp[:, 0] - x[i], cp[:, 1] - y[i]
+    if cell is not None:
+        h = np.asarray(cell, float)
+        if h.shape != (2, 2) or not abs(np.linalg.det(h)) > 0:
+            raise InputError(f"cell must be a 2×2 cell matrix with a positive area, got {cell!r}")
+        v1x, v1y = minimum_image(v1x, v1y, h)
+    fx, fy = fn * ex - fs * ey, fn * ey + fs * ex  # the force on disc j
+    # −(x^c − x^p) ⊗ f_on_p: disc i has lever v1 and force −f, disc j lever v1 − l and force f
+    for p, lx, ly, sign in ((i, -v1x, -v1y, -1.0), (j, bx - v1x, by - v1y, 1.0)):
+        for a_, b_, v in ((0, 0, lx * fx), (0, 1, lx * fy), (1, 0, ly * fx), (1, 1, ly * fy)):
+            np.add.at(s[:, a_, b_], p, sign * v)
+        np.add.at(count, p, 1)
+
+
 def particle_stress(model, *, walls=True, area=None):
     """The stress σ^p of every disc of ``model`` from the contacts carrying force
     (module docstring): ``walls`` counts the disc–wall contacts (default True);
-    ``area`` the discs' areas (default π r²).  Returns :class:`ParticleStress`."""
+    ``area`` the discs' areas (default π r²).  In a periodic cell the levers come
+    from the branch vectors (``lx``, ``ly``) and the cell (module docstring), so the
+    result is the same wherever the assembly lies in the cell.  Returns
+    :class:`ParticleStress`."""
     d = model.discs
     c = model.contacts
     c = c[c["fn"] > 0]
@@ -167,5 +279,8 @@ def particle_stress(model, *, walls=True, area=None):
         w = model.wall_contacts
         w = w[w["fn"] > 0]
         wall = (w["disc"], w["x"], w["y"], w["nx"], w["ny"], w["fn"], w["fs"])
+    h = model_cell(model)
+    periodic = {} if h is None else {"branch": np.c_[c["lx"], c["ly"]], "cell": h}
     return particle_stress_from_arrays(d["x"], d["y"], d["radius"], np.c_[c["disc1"], c["disc2"]], c["fn"], c["fs"],
-                                       contact_points=np.c_[c["x"], c["y"]], wall_contacts=wall, area=area)
+                                       contact_points=np.c_[c["x"], c["y"]], wall_contacts=wall, area=area,
+                                       **periodic)

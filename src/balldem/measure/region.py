@@ -7,6 +7,15 @@
 * :func:`region_coordination` — contacts per disc for the discs whose centre lies
   inside (PFC's convention for the coordination number in a measurement circle);
 * the stress in a region is :func:`balldem.measure.stress_tensor` with ``region=``.
+
+**In a periodic cell** a region sees the periodic images of the discs: a region
+across the cell's side holds the parts of discs from the other side, and a region
+larger than the cell holds some discs more than once (every image inside counts).
+:meth:`Region.count_inside` with ``cell=h`` counts the images of points inside
+(what a contact-point sum in a region weights its contacts by), :func:`porosity`
+clips every image of every disc, and :func:`region_coordination` averages over the
+disc images whose centres lie inside.  The results are unchanged when the whole
+assembly is translated through the cell (with the region kept where it is).
 """
 
 from __future__ import annotations
@@ -53,6 +62,46 @@ class Region:
         if self.radius is not None:
             return (x - self.x) ** 2 + (y - self.y) ** 2 <= self.radius ** 2
         return (np.abs(x - self.x) <= 0.5 * self.width) & (np.abs(y - self.y) <= 0.5 * self.height)
+
+    @property
+    def reach(self) -> float:
+        """The radius of the circle about (x, y) that holds the region."""
+        return self.radius if self.radius is not None else 0.5 * math.hypot(self.width, self.height)
+
+    def image_offsets(self, h, margin=0.0):
+        """(K, 2) lattice vectors h·k (k integer) of the images, about the minimum
+        image, that can lie within ``margin`` of the region in a periodic cell of
+        matrix ``h`` (:meth:`count_inside`)."""
+        h = np.asarray(h, float)
+        det = abs(float(np.linalg.det(h)))
+        if not det > 0:
+            raise InputError(f"the cell matrix must have a positive area, got {h.tolist()!r}")
+        widths = det / np.hypot(h[0, ::-1], h[1, ::-1])  # between the sides along a₂, then a₁
+        reach = self.reach + float(margin)
+        k1, k2 = (int(math.ceil(reach / w)) + 1 for w in widths)
+        a, b = np.meshgrid(np.arange(-k1, k1 + 1), np.arange(-k2, k2 + 1), indexing="ij")
+        k = np.stack([a.ravel(), b.ravel()], 1).astype(float)
+        return k @ h.T
+
+    def _images(self, x, y, h, margin=0.0):
+        """The images of points (x, y) near the region through the cell ``h``: the
+        minimum image of each point about the region's centre, then every lattice
+        shift of :meth:`image_offsets`; (M, K) arrays of x and y."""
+        from balldem.measure.particle_stress import minimum_image
+
+        x, y = np.asarray(x, float).ravel(), np.asarray(y, float).ravel()
+        vx, vy = minimum_image(x - self.x, y - self.y, h)
+        off = self.image_offsets(h, margin)
+        return self.x + vx[:, None] + off[None, :, 0], self.y + vy[:, None] + off[None, :, 1]
+
+    def count_inside(self, x, y, cell=None):
+        """(M,) int: how many images of each point (x, y) lie inside — through the
+        periodic cell of matrix ``cell`` (2×2, columns the cell vectors), or the
+        point itself (0 or 1) when ``cell`` is None."""
+        if cell is None:
+            return np.asarray(self.contains(x, y)).astype(np.int64).ravel()
+        ix, iy = self._images(x, y, cell)
+        return self.contains(ix, iy).sum(axis=1).astype(np.int64)
 
     def disc_area_inside(self, x, y, r):
         """The area of the disc (x, y, r) that lies inside the region (exact)."""
@@ -116,10 +165,24 @@ def _region(region):
     return region
 
 
+def _cell(model):
+    return np.array(model.cell.h, float) if getattr(model, "periodic", False) else None
+
+
 def porosity(model, region):
-    """1 − (area of the discs inside ``region``) / (its area), the discs clipped exactly."""
+    """1 − (area of the discs inside ``region``) / (its area), the discs clipped exactly;
+    in a periodic cell every image of every disc is clipped (module docstring)."""
     region = _region(region)
     d = model.discs
+    h = _cell(model)
+    if h is not None:
+        r = np.asarray(d["radius"], float)
+        ix, iy = region._images(d["x"], d["y"], h, float(r.max()) if r.size else 0.0)
+        rr = np.broadcast_to(r[:, None], ix.shape)
+        near = np.hypot(ix - region.x, iy - region.y) <= region.reach + rr
+        solid = sum(region.disc_area_inside(float(x), float(y), float(q))
+                    for x, y, q in zip(ix[near], iy[near], rr[near]))
+        return 1.0 - solid / region.area
     reach = (region.radius if region.radius is not None else 0.5 * math.hypot(region.width, region.height))
     near = np.hypot(d["x"] - region.x, d["y"] - region.y) <= reach + d["radius"]
     solid = sum(region.disc_area_inside(float(x), float(y), float(r))
@@ -129,12 +192,19 @@ def porosity(model, region):
 
 def region_coordination(model, region, walls=True):
     """Mean number of contacts (positive stored normal force, :mod:`balldem.measure.contacts`)
-    of the discs whose centre lies inside ``region``; NaN when none does."""
+    of the discs whose centre lies inside ``region``; NaN when none does.  In a
+    periodic cell: of the disc images whose centres lie inside (module docstring)."""
     region = _region(region)
     d = model.discs
+    from balldem.measure.contacts import contacts_per_disc
+
+    h = _cell(model)
+    if h is not None:
+        times = region.count_inside(d["x"], d["y"], h)
+        if not times.any():
+            return float("nan")
+        return float(np.sum(times * contacts_per_disc(model, walls)) / times.sum())
     inside = region.contains(d["x"], d["y"])
     if not inside.any():
         return float("nan")
-    from balldem.measure.contacts import contacts_per_disc
-
     return float(contacts_per_disc(model, walls)[inside].mean())

@@ -61,6 +61,14 @@ path strain
 
 peak
     the largest recorded stress ratio σ_y/σ_x (thesis 8.1) and its strain.
+
+Not for periodic cells: every definition here is that of a sample between
+platens (a band from one platen to the other; rows counted from the bottom one;
+gaps and midpoints from the differences of the centres).  A result marked
+periodic (``result.periodic`` true, a ``result.cell`` matrix, or a periodic
+``result.model``, as :class:`balldem.experiments.periodic.PeriodicResult` holds) is refused with
+:class:`InputError` by :func:`check_result`, so by every analysis of this module
+and the biaxial pictures and VTK series built on it.
 """
 
 from __future__ import annotations
@@ -74,6 +82,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
 from balldem.errors import InputError
+from balldem.measure.particle_stress import periodic_result
 from balldem.model.snapshot import Snapshot
 from balldem.model.validate import real
 
@@ -104,7 +113,13 @@ def _array(name, value, ndim, dtype=float):
 def check_result(result, name="result"):
     """Check the parts of a :class:`BiaxialResult` the analyses use; raise
     :class:`InputError` naming the offending attribute and its value or shape.
-    Returns (record, pairs (H, 2) int, gap (T, H), fn (T, H), radius, x0, y0)."""
+    Returns (record, pairs (H, 2) int, gap (T, H), fn (T, H), radius, x0, y0).
+    A periodic result is refused (module docstring)."""
+    if periodic_result(result):
+        raise InputError(f"{name} is a test in a periodic cell: the shear-band analysis of the original "
+                         "horizontal contacts is defined between platens (thesis 8.2–8.4: bands from one platen "
+                         "to the other, gaps from centre differences) and has no meaning in a cell; use "
+                         "balldem.measure.force_chains and the fabric of balldem.measure.fabric instead")
     for attr in ("record", "horizontal_pairs", "horizontal_gap", "horizontal_fn", "radius",
                  "initial_x", "initial_y"):
         if not hasattr(result, attr):
