@@ -277,3 +277,26 @@ def test_shear_band_analysis_and_snapshot_chains_refuse_periodic_results(pair, m
         sb.check_result(result)
     with pytest.raises(InputError, match="periodic cell"):
         snapshot_force_chains(result, None)
+
+
+@pytest.mark.xfail(strict=True, reason="measure/stress.py: stress_tensor(region=...) tests the contact points with "
+                   "Region.contains, not Region.count_inside(x, y, cell=h): a region across the cell's edge misses "
+                   "the contacts on the other side")
+def test_region_stress_across_the_edge_is_the_same_as_inside(disordered):
+    a, b = disordered
+    h = a.cell_matrix
+    inside = Region(0.5 * h[0, 0], 0.5 * h[1, 1], radius=6.0)
+    across = Region(0.5 * h[0, 0] + 7.3, 0.5 * h[1, 1] + 5.1, radius=6.0)  # the same discs in b, across the edge
+    assert across.count_inside(b.contacts["x"], b.contacts["y"]).sum() < \
+        across.count_inside(b.contacts["x"], b.contacts["y"], h).sum()
+    np.testing.assert_allclose(measure.stress_tensor(b, region=across), measure.stress_tensor(a, region=inside),
+                               rtol=1e-9)
+
+
+@pytest.mark.xfail(strict=True, reason="measure/contacts.py: pair_gaps measures the centre distance, not that of "
+                   "the minimum image, for a pair across the cell's edge")
+def test_pair_gaps_across_the_edge(pair):
+    m = pair[1]
+    c = m.contacts[crossing(m)]
+    gaps = measure.pair_gaps(m, np.c_[c["disc1"], c["disc2"]])
+    np.testing.assert_allclose(gaps, -c["overlap"], atol=1e-9)

@@ -10,6 +10,12 @@ natural (logarithmic)
 H is the platen gap once platens exist (thesis 7.3.3: "the longitudinal strain
 (in the direction concurrent with platten movement)"), W the stress-boundary
 width (:func:`balldem.measure.boundary.packing_dimensions`).
+
+These are the strains of a sample between platens and a boundary; they use no disc
+positions.  A periodic cell's strains (of its matrix h against the reference,
+engineering, compression positive, shear included) are
+:meth:`balldem.Model.cell_strain` (:meth:`balldem.model.cell.PeriodicCell.strain`);
+``strains_from(w, h, w0, h0)`` applies to a rectangular cell's side lengths too.
 """
 
 from __future__ import annotations
