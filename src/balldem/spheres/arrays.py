@@ -1,8 +1,16 @@
 """Regular arrays of spheres in the orientations the theory of thesis ch. 3–4 assumes,
-as centres in an orthorhombic periodic box.
+as centres in an orthorhombic periodic box (issue 13, point 3).
 
-:func:`fcc_lattice` is the face-centred cubic array in its cubic cell (the
-conventional cell of side a = √2·D, 4 spheres, 12 contacts along the face diagonals).
+* :func:`body_centred_orthorhombic`: the arrays of ch. 4 (fig 4.1) given by their
+  direction cosines l, m, n (:mod:`balldem.theory.orthorhombic.geometry`; components
+  there are ordered (z, y, x): l on z, m on y, n on x): the cell 2nD × 2mD × 2lD (x, y, z)
+  holding a sphere at a corner and one at the centre, the eight contacts at
+  D(±n, ±m, ±l);  :func:`bct_array` (``D′``, 4.26–4.27; ``D′ = 2`` is face-centred
+  cubic in this tetragonal orientation, with four more contacts along x and y,
+  ``D′ = 1`` body-centred cubic);
+* :func:`fcc_lattice`, the face-centred cubic array in its cubic cell (side √2·D, 4
+  spheres, 12 contacts along the face diagonals), the benchmark's scene;
+* :func:`simple_cubic_lattice`.
 """
 
 from __future__ import annotations
@@ -15,15 +23,15 @@ from balldem.model.validate import integer, real
 
 def _lattice(basis, cell, nx, ny, nz):
     """Centres of the ``basis`` (fractions of ``cell``) repeated nx × ny × nz times,
-    offset by a quarter of the smallest cell edge's basis spacing so no centre lies on
-    a face of the box; returns x, y, z and the box lengths."""
+    shifted by an eighth of a cell so that no centre lies on a face of the box; returns
+    x, y, z and the box lengths."""
     nx, ny, nz = (integer(k, v, minimum=1) for k, v in (("nx", nx), ("ny", ny), ("nz", nz)))
     cell = np.asarray(cell, float)
     basis = np.asarray(basis, float)
     i, j, k = np.meshgrid(np.arange(nx), np.arange(ny), np.arange(nz), indexing="ij")
     cells = np.stack([i.ravel(), j.ravel(), k.ravel()], axis=1).astype(float)
     frac = (cells[:, None, :] + basis[None, :, :]).reshape(-1, 3)
-    frac += 0.25 / np.array([nx, ny, nz])[None, :] * 0.0 + 0.125  # away from the faces
+    frac += 0.125
     pts = frac * cell[None, :]
     box = cell * np.array([nx, ny, nz])
     return pts[:, 0].copy(), pts[:, 1].copy(), pts[:, 2].copy(), tuple(float(b) for b in box)
@@ -44,3 +52,24 @@ def simple_cubic_lattice(nx, ny, nz, spacing):
     if not (np.isfinite(s).all() and (s > 0).all()):
         raise InputError(argument="spacing", reason=f"must be positive, got {spacing!r}")
     return _lattice([(0, 0, 0)], s, nx, ny, nz)
+
+
+def body_centred_orthorhombic(l, m, n, nx, ny, nz, diameter=1.0):
+    """The body-centred orthorhombic array of direction cosines (l, m, n) (thesis §4.1,
+    fig 4.1; checked by :func:`balldem.theory.orthorhombic.geometry.check_cosines`) of
+    spheres of ``diameter``, nx × ny × nz cells of 2nD × 2mD × 2lD (x, y, z), two
+    spheres each: x, y, z, (lx, ly, lz)."""
+    from balldem.theory.orthorhombic.geometry import check_cosines
+
+    l, m, n = (float(v) for v in check_cosines(l, m, n))
+    d = real("diameter", diameter, positive=True)
+    return _lattice([(0, 0, 0), (0.5, 0.5, 0.5)], (2 * n * d, 2 * m * d, 2 * l * d), nx, ny, nz)
+
+
+def bct_array(dprime, nx, ny, nz, diameter=1.0):
+    """The body-centred tetragonal array of packing factor D′ (4.26–4.27): cosines from
+    :func:`balldem.theory.orthorhombic.geometry.bct_cosines`."""
+    from balldem.theory.orthorhombic.geometry import bct_cosines
+
+    l, m, n = bct_cosines(dprime)
+    return body_centred_orthorhombic(float(l), float(m), float(n), nx, ny, nz, diameter)
