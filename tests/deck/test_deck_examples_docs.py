@@ -23,7 +23,8 @@ def test_examples_parse(path):
     deck = parse_deck(path)
     assert deck.statements[0].name == "START"
     assert deck.statements[-1].name == "STOP"
-    assert "PLATTEN" in [s.name for s in deck.statements]
+    if not path.name.startswith(("periodic_", "generate_")):  # those of issue 12 have no platens
+        assert "PLATTEN" in [s.name for s in deck.statements]
 
 
 def shortened(text, go_cycles):

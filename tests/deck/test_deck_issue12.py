@@ -315,3 +315,44 @@ def test_cli_refusal_exit_status_and_no_traceback(tmp_path):
     assert proc.returncode == 2
     assert f"{deck}:6: PERIODIC: must follow START directly" in proc.stderr and "Traceback" not in proc.stderr
     assert not (tmp_path / "o").exists()
+
+
+# ----------------------------------------------------------------------------- examples and docs
+
+EXAMPLES = __import__("pathlib").Path(__file__).resolve().parents[2] / "examples"
+
+
+def test_outputs_doc_names_the_cell_and_fabric_columns():
+    from balldem.deck import outputs
+
+    doc = (EXAMPLES.parent / "docs" / "deck" / "outputs.md").read_text()
+    assert "## cell.csv" in doc and "## fabric.csv" in doc
+    for col in outputs.CELL_COLUMNS + outputs.FABRIC_COLUMNS:
+        assert col in doc, col
+
+
+def test_generate_servo_box_example_runs(tmp_path):
+    d = run((EXAMPLES / "generate_servo_box.ball").read_text(), tmp_path).model
+    assert d.servo_reached() and d.n > 400
+    assert all(abs(s - 1000.0) <= 5e-3 * 1000.0 for s in d.servo_stress().values())
+    (row,) = rows(tmp_path / "run" / "fabric.csv")
+    assert row["walls"] == "1" and float(row["anisotropy"]) < 0.1  # isotropic consolidation: nearly isotropic
+    assert len(list((tmp_path / "run" / "plots").iterdir())) == 1
+
+
+def test_periodic_biaxial_example_runs_shortened(tmp_path):
+    text = (EXAMPLES / "periodic_biaxial.ball").read_text().replace("CYCLE\n30000\n", "CYCLE\n3000\n")
+    d = run(text, tmp_path).model
+    assert d.periodic and d.n > 700
+    cell = rows(tmp_path / "run" / "cell.csv")
+    consolidated = next(r for r in cell if r["source"] == "REACH")
+    assert consolidated["reached"] == "1"
+    assert abs(float(consolidated["sigma_xx"]) - 1000.0) <= 1.0 and abs(float(consolidated["sigma_yy"]) - 1000.0) <= 1.0
+    last = cell[-1]
+    f0 = 1 - float(consolidated["strain_yy_pct"]) / 100  # F_yy after the consolidation
+    t = d.time - float(consolidated["time"])
+    assert float(last["strain_yy_pct"]) == pytest.approx(100 * (1 - f0 * math.exp(-1e-2 * t)), rel=1e-6)  # ε̇ = −L
+    assert float(last["stress_ratio"]) > 1.5 and abs(float(last["sigma_xx"]) - 1000.0) < 10.0
+    a, b, c = rows(tmp_path / "run" / "fabric.csv")
+    assert float(b["anisotropy"]) > float(a["anisotropy"])  # the normals turn toward the loading axis
+    assert abs(float(b["direction_deg"])) > 60.0
