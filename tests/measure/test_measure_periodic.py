@@ -279,9 +279,6 @@ def test_shear_band_analysis_and_snapshot_chains_refuse_periodic_results(pair, m
         snapshot_force_chains(result, None)
 
 
-@pytest.mark.xfail(strict=True, reason="measure/stress.py: stress_tensor(region=...) tests the contact points with "
-                   "Region.contains, not Region.count_inside(x, y, cell=h): a region across the cell's edge misses "
-                   "the contacts on the other side")
 def test_region_stress_across_the_edge_is_the_same_as_inside(disordered):
     a, b = disordered
     h = a.cell_matrix
@@ -293,8 +290,6 @@ def test_region_stress_across_the_edge_is_the_same_as_inside(disordered):
                                rtol=1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason="measure/contacts.py: pair_gaps measures the centre distance, not that of "
-                   "the minimum image, for a pair across the cell's edge")
 def test_pair_gaps_across_the_edge(pair):
     m = pair[1]
     c = m.contacts[crossing(m)]

@@ -8,6 +8,9 @@
 * ``balldem reproduce example [--out DIR] [--rate-check]``: the built-in example, the 124-disc test of
   thesis 8.3.1 (μ = 0.3, frictionless platens), run in this process: its curve,
   deformation pictures, animation, VTK series and report in DIR.
+* ``balldem reproduce periodic [--out DIR] [--quick] [--rate-check]``: the biaxial test in a
+  periodic cell (issue 12): a dense random polydisperse assembly and the hexagonal lattice
+  of thesis 8.1.2 with no boundary, their curves, pictures and DIR/index.html.
 * ``--rate-check`` (issue 10, point 4): each selected test is run a second time at half its
   platen velocity (``<id>.half-rate``); the report's "Rate convergence" section and
   DIR/rate_check.json compare the peaks, and one line a pair is printed.
@@ -53,6 +56,14 @@ def register(subparsers):
     e.add_argument("--force", action="store_true", help="rerun the test even when its results exist")
     e.add_argument("--rate-check", action="store_true", help=_RATE_HELP)
     e.set_defaults(func=run_example)
+
+    q = sub.add_parser("periodic", help="the biaxial test in a periodic cell: a random polydisperse assembly and "
+                       "the boundary-free hexagonal lattice of 8.1.2; DIR/index.html")
+    q.add_argument("--out", default="out/periodic", metavar="DIR", help="output folder (default out/periodic)")
+    q.add_argument("--quick", action="store_true", help="300 discs to 10 %% at I = 1e-3 (about 30 s)")
+    q.add_argument("--rate-check", action="store_true",
+                   help="also run each test at half its strain rate and compare the peaks")
+    q.set_defaults(func=run_periodic)
 
 
 _RATE_HELP = ("also run each test at half its platen velocity and compare the peak stress ratio "
@@ -142,3 +153,14 @@ def run_example(args):
     if args.rate_check:
         _print_rate_check(report, out, tests)
     return 1 if failed else 0
+
+
+def run_periodic(args):
+    from balldem.experiments import periodic
+
+    out = _out(args.out)
+    t0 = time.perf_counter()
+    print(f"balldem reproduce periodic -> {out}")
+    periodic.run_series(out, quick=args.quick, rate_check=args.rate_check)
+    print(f"{time.perf_counter() - t0:.1f} s; report {out}/index.html")
+    return 0

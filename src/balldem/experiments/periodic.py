@@ -403,3 +403,69 @@ def _lattice_theory(p, record, k, h_ideal, at_peak):
         "contacts_before": int(record["contacts"][0]), "contacts_after_peak": int(record["contacts"][after]),
     }
     return theory, failure
+
+
+# ---------------------------------------------------------------- the series of ``balldem reproduce periodic``
+def standard_series(quick=False):
+    """(name, parameters) of the standard experiment: the random assembly of point 7
+    (2000 discs, radius ratio 2, μ = 0.5, to 30 %) and the boundary-free lattice of
+    point 2 at μ = 0 and 0.3; ``quick``: 300 discs to 10 % at I = 10⁻³ (about 30 s)."""
+    if quick:
+        random = PeriodicParameters(packing="random", n_discs=300, max_axial_strain=10.0, inertial_number=1e-3)
+    else:
+        random = PeriodicParameters(packing="random", n_discs=2000, max_axial_strain=30.0)
+    return [("random", random),
+            ("hexagonal-mu0", PeriodicParameters(packing="hexagonal", friction=0.0, max_axial_strain=2.0)),
+            ("hexagonal-mu0.3", PeriodicParameters(packing="hexagonal", friction=0.3, max_axial_strain=4.0))]
+
+
+def run_series(out, quick=False, rate_check=False, log=print):
+    """Run :func:`standard_series` into folder ``out`` (one folder a test, index.html);
+    returns {name: result}."""
+    import html
+
+    out = Path(out)
+    results = {}
+    for name, p in standard_series(quick):
+        t0 = time.perf_counter()
+        r = biaxial(p, rate_check=rate_check)
+        r.save(out / name)
+        results[name] = r
+        if log:
+            line = (f"{name}: peak σyy/σxx {r.peak_stress_ratio:.4f} at {r.peak_axial_strain_pct:.3f} %, "
+                    f"φ_peak {r.peak_friction_angle_deg:.1f}°, φ_cs {r.critical_state_friction_angle_deg:.1f}°")
+            if r.theory:
+                line += (f"; 8.35 {r.theory['undeformed']:.4f} ({100 * r.theory['difference_from_undeformed']:+.2f} %), "
+                         f"at the deformed angle {r.theory['corrected']:.4f} "
+                         f"({100 * r.theory['difference_from_corrected']:+.2g} %)")
+            if r.rate_check:
+                line += f"; half rate {100 * r.rate_check['relative_change']:+.2f} %"
+            log(line + f" ({time.perf_counter() - t0:.1f} s)")
+    rows = []
+    for name, r in results.items():
+        th = r.theory
+        rc = r.rate_check
+        rows.append(
+            f"<tr><td><a href='{name}/summary.json'>{html.escape(name)}</a></td><td>{r.parameters['friction']}</td>"
+            f"<td>{r.peak_stress_ratio:.4f}</td><td>{r.peak_axial_strain_pct:.3f}</td>"
+            f"<td>{r.peak_friction_angle_deg:.1f}</td><td>{r.critical_state_friction_angle_deg:.1f}</td>"
+            f"<td>{'' if not th else format(th['undeformed'], '.4f')}</td>"
+            f"<td>{'' if not th else format(th['corrected'], '.4f') + ' (θ = ' + format(th['contact_angle_deg_cell'], '.2f') + '°)'}</td>"
+            f"<td>{'' if not th else format(100 * th['difference_from_corrected'], '+.2g') + ' %'}</td>"
+            f"<td>{'' if not rc else format(100 * rc['relative_change'], '+.2f') + ' %'}</td></tr>")
+    pictures = "".join(f"<h2>{html.escape(n)}</h2><img src='{n}/curves.png' width='900'><br>"
+                       f"<img src='{n}/assembly.png' width='420'><img src='{n}/rose.png' width='380'>"
+                       for n in results)
+    page = ("<!doctype html><meta charset='utf-8'><title>balldem: the biaxial test in a periodic cell</title>"
+            "<h1>The biaxial test in a periodic cell</h1><p>Constant lateral stress σxx = σc, constant axial "
+            "strain rate, no boundary (balldem.experiments.periodic; docs/experiments/periodic.md). The "
+            "hexagonal lattice is the test of thesis §8.1.2 with nothing in the way: 8.35 at the undeformed "
+            "60° contacts and at the deformed angle θ of the peak.</p><table border='1' cellpadding='4'>"
+            "<tr><th>test</th><th>μ</th><th>peak σyy/σxx</th><th>at ε (%)</th><th>φ_peak (°)</th>"
+            "<th>φ_cs (°)</th><th>8.35</th><th>8.35 at θ</th><th>DEM − 8.35 at θ</th><th>half rate</th></tr>"
+            + "".join(rows) + "</table>" + pictures)
+    out.mkdir(parents=True, exist_ok=True)
+    from balldem.atomic import atomic_write_bytes
+
+    atomic_write_bytes(out / "index.html", lambda fh: fh.write(page.encode()))
+    return results

@@ -265,6 +265,27 @@ def theory_comparison(rec, parameters, snapshots=()):
     return out
 
 
+def boundary_free(parameters, max_axial_strain_pct):
+    """The same test without boundaries (issue 12, point 2): the hexagonal lattice of
+    the run's μ, stiffnesses, cell stress, radius and density in a periodic cell
+    (:func:`balldem.experiments.periodic.biaxial`), to the run's largest strain; cached
+    per parameters (a second or two)."""
+    p = parameters
+    key = tuple(float(p.get(k) or 0.0) for k in ("friction", "stiffness", "shear_stiffness", "cell_stress",
+                                                  "radius", "density")) + (round(float(max_axial_strain_pct), 3),)
+    if key not in _BOUNDARY_FREE:
+        from balldem.experiments.periodic import biaxial
+
+        mu, kn, ks, sc, r, rho, strain = key
+        _BOUNDARY_FREE[key] = biaxial(packing="hexagonal", friction=mu, stiffness=kn, shear_stiffness=ks or None,
+                                      cell_stress=sc, radius=r or 1.0, density=rho or 1.0,
+                                      max_axial_strain=max(strain, 0.5), keep_model=False)
+    return _BOUNDARY_FREE[key]
+
+
+_BOUNDARY_FREE = {}
+
+
 def draw_theory(spec, data):
     """Fig 8.5: the § 8.1.2 theory (8.42 then A.7, the peak 8.35) beside the run's
     boundary, contact and interior stress ratios and its volumetric strain, strains
@@ -288,8 +309,12 @@ def draw_theory(spec, data):
              + (f" ({conv})" if conv else "") + f"\nDEM strains from the isotropic point "
              f"({n['offset']:.3g} % after PLATTEN)")
     strain_max = max(0.01, float(np.nanmax(n["axial"])) / 100)
+    free = boundary_free(p, float(np.nanmax(n["axial"])))
+    others = [{"label": f"the same test in a periodic cell\n(no boundary), peak {free.peak_stress_ratio:.3g}",
+               "axial_strain": free.record["axial_strain_pct"] / 100, "stress_ratio": free.record["stress_ratio"],
+               "volumetric_strain": free.record["volumetric_strain_pct"] / 100}]
     return figure_8_5(simulated=sim, kn=n["kn"], ks=n["ks"], cell_stress=n["cell_stress"], mu=n["mu"],
-                      strain_max=strain_max, corrected_peak=corrected, title=title)
+                      strain_max=strain_max, corrected_peak=corrected, title=title, others=others)
 
 
 def _pct(value, ref):
@@ -344,6 +369,16 @@ def figure_notes(figure, data):
                 r_th = 1.0 + n["modulus"] * half / 100
                 out.append(f"Pre-peak, at half ε1f ({half:.3g} %), the boundary ratio is {r_half:.3g}, "
                            f"{_pct(r_half, r_th)} the elastic line 8.42's {r_th:.3g}.")
+    free = boundary_free(result.parameters, float(np.nanmax(n["axial"])))
+    t = free.theory
+    out.append(f"The same test without boundaries (the lattice in a periodic cell at constant lateral stress, "
+               f"red line): peak {free.peak_stress_ratio:.4g} at {free.peak_axial_strain_pct:.3g} %, "
+               f"{_pct(free.peak_stress_ratio, t['undeformed'])} 8.35's {t['undeformed']:.4g} and "
+               f"{abs(100 * t['difference_from_corrected']):.2g} % from 8.35 at its deformed contact angle "
+               f"{t['contact_angle_deg_cell']:.2f}° ({t['corrected']:.4g}); the horizontal contacts open "
+               f"({free.failure['horizontal_contacts_before']} → {free.failure['horizontal_contacts_after_peak']}) "
+               "at the peak" + (f" and {100 * free.failure['inclined_sliding_after_peak']:.0f} % of the inclined "
+                                "ones slide" if t["friction"] > 0 else "") + ".")
     return " ".join(out)
 
 

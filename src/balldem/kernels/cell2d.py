@@ -24,7 +24,8 @@ det h (thesis eq. 4.13), summed per thread in the contact pass; the controller
 import numpy as np
 from numba import njit
 
-from balldem.kernels.layout import RADIUS, X, X_REF, Y, Y_REF
+from balldem.kernels.contact2d import pair_contact
+from balldem.kernels.layout import E_CONTACT_DAMPING, E_FRICTION, RADIUS, SPIN, VX, VY, X, X_REF, Y, Y_REF
 from balldem.kernels.neighbours2d import carry_pair_values
 
 #: the component modes of the mixed control
@@ -37,6 +38,8 @@ NSUMS = 7
 #: last measured stress (xx, xy, yx, yy over det h) and stiffnesses (xx, yy, xy)
 C_WITHIN, C_SXX, C_SXY, C_SYX, C_SYY, C_KXX, C_KYY, C_KXY = range(8)
 NSTATUS = 8
+#: the affine stiffness of the controller's gain is summed every this many steps
+STIFFNESS_EVERY = 16
 
 
 @njit(cache=True, inline="always")
@@ -196,7 +199,7 @@ def build_cell_pairs(n, D, h, skin, n1, n2, old_start, old_pj, old_fs, old_fn):
 
 
 @njit(cache=True)
-def cell_control(cell, nt, dt):
+def cell_control(cell, nt, dt, new_stiffness):
     """The mixed controller (after the contact pass, before the motion): reads the
     per-thread sums, sets the velocity gradient L of the coming step component by
     component, and returns the work the cell does on the discs in this step.
@@ -216,6 +219,9 @@ def cell_control(cell, nt, dt):
       component of the cell; YADE's PeriTriaxController uses the same stiffness
       estimate.)
 
+    K is summed every :data:`STIFFNESS_EVERY` steps (``new_stiffness``; counted from
+    the model's first step, so a restarted run sums on the same steps) and kept in
+    between: it only sets the gain, and its sums cost a quarter of the contact pass.
     σ is the stress of this cycle's forces, compression positive; the work is
     −A σ:L Δt (σ:L = σ_xx L_xx + σ_yy L_yy + 2 σ_xy L_xy).
     """
@@ -236,9 +242,10 @@ def cell_control(cell, nt, dt):
     st[C_SXY] = acc[S_XY] / area
     st[C_SYX] = acc[S_YX] / area
     st[C_SYY] = syy
-    st[C_KXX] = acc[K_XX] / area
-    st[C_KYY] = acc[K_YY] / area
-    st[C_KXY] = acc[K_XY] / area
+    if new_stiffness:
+        st[C_KXX] = acc[K_XX] / area
+        st[C_KYY] = acc[K_YY] / area
+        st[C_KXY] = acc[K_XY] / area
     cap = cell.max_rate
     if cap == 0.0:
         # the default cap, from the present cell (a function of the state alone, so that
@@ -300,3 +307,94 @@ def affine_since_build(cell):
     f10 = h[1, 0] * i00 + h[1, 1] * i10
     f11 = h[1, 0] * i01 + h[1, 1] * i11 - 1.0
     return np.sqrt(f00 * f00 + f01 * f01 + f10 * f10 + f11 * f11) * cell.reach
+
+
+@njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+def cell_pairs_range(i0, i1, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, COH, dt, beta, out, energy,
+                     track_energy, overlap_limit, bad, h, L, csum, sums):
+    """:func:`balldem.kernels.contact2d.disc_pairs_range` in the periodic cell: the
+    branch vector reaches the image of j, d = x_j + h·k − x_i; the relative velocity
+    gains the mean field L·d (velocities are fluctuations).  ``sums`` ≥ 1 (the cell
+    moves): ``csum`` receives the Love–Weber sums Σ d_a f_b of the elastic forces (for
+    the controller and the cell's work); 2 (some component's stress is held): also the
+    affine stiffness sums k_n a_n² + k_s a_t² per component (a_n = n·E_c·d,
+    a_t = t·E_c·d, ½ for xy) that :func:`cell_control` reads."""
+    e_fric = 0.0
+    e_damp = 0.0
+    sxx = 0.0
+    sxy = 0.0
+    syx = 0.0
+    syy = 0.0
+    kxx = 0.0
+    kyy = 0.0
+    kxy = 0.0
+    for i in range(i0, i1):
+        k0 = start[i]
+        k1 = start[i + 1]
+        if k0 == k1:
+            continue
+        xi = D[X, i]
+        yi = D[Y, i]
+        ri = D[RADIUS, i]
+        vxi = D[VX, i]
+        vyi = D[VY, i]
+        wi = D[SPIN, i]
+        ti = dtype[i]
+        fxi = 0.0
+        fyi = 0.0
+        mi = 0.0
+        for k in range(k0, k1):
+            j = pj[k]
+            kx = image[0, k]
+            ky = image[1, k]
+            dx = D[X, j] - xi + h[0, 0] * kx + h[0, 1] * ky
+            dy = D[Y, j] - yi + h[1, 0] * kx + h[1, 1] * ky
+            rj = D[RADIUS, j]
+            rs = ri + rj
+            d2 = dx * dx + dy * dy
+            if d2 >= rs * rs:
+                pfs[k] = 0.0
+                pfn[k] = 0.0
+                continue
+            dvx = D[VX, j] - vxi + L[0, 0] * dx + L[0, 1] * dy
+            dvy = D[VY, j] - vyi + L[1, 0] * dx + L[1, 1] * dy
+            nx, ny, u, kn, ks, fn, fs, fx, fy, fst, ai, aj, de_fric, de_damp = pair_contact(
+                k, j, d2, dx, dy, rs, ri, rj, wi, ti, dvx, dvy, D, dtype, pfs, pfn, KN, KS, MU, COH, dt, beta,
+                track_energy)
+            e_fric += de_fric
+            e_damp += de_damp
+            if u > overlap_limit * min(ri, rj):
+                bad[0] = k + 1
+            out[0, j] += fx
+            out[1, j] += fy
+            out[2, j] -= aj * fst
+            fxi -= fx
+            fyi -= fy
+            mi -= ai * fst
+            if sums > 0:
+                ex = fn * nx - fs * ny
+                ey = fn * ny + fs * nx
+                sxx += dx * ex
+                sxy += dx * ey
+                syx += dy * ex
+                syy += dy * ey
+            if sums > 1:
+                kxx += (kn * nx * nx + ks * ny * ny) * dx * dx
+                kyy += (kn * ny * ny + ks * nx * nx) * dy * dy
+                an = nx * dy + ny * dx
+                at = -ny * dy + nx * dx
+                kxy += 0.5 * (kn * an * an + ks * at * at)
+        out[0, i] += fxi
+        out[1, i] += fyi
+        out[2, i] += mi
+    if sums > 0:
+        csum[S_XX] += sxx
+        csum[S_XY] += sxy
+        csum[S_YX] += syx
+        csum[S_YY] += syy
+        csum[K_XX] += kxx
+        csum[K_YY] += kyy
+        csum[K_XY] += kxy
+    if track_energy:
+        energy[E_FRICTION] += e_fric
+        energy[E_CONTACT_DAMPING] += e_damp

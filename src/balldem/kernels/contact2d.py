@@ -89,30 +89,47 @@ def contact_law(u, vn, vs, fs_old, kn, ks, mu, coh, dt, beta, track_energy):
     return fn, fs, fnt, fst, e_fric, e_damp
 
 
+@njit(cache=True, inline="always", error_model="numpy", fastmath={"nsz", "contract"})
+def pair_contact(k, j, d2, dx, dy, rs, ri, rj, wi, ti, dvx, dvy, D, dtype, pfs, pfn, KN, KS, MU, COH, dt, beta,
+                 track_energy):
+    """One touching pair (d2 < rs²) of the list, entry k, second disc j: branch (dx, dy)
+    from centre i, relative translational velocity (dvx, dvy) of j.  Stores the elastic
+    forces in ``pfs``, ``pfn`` and returns (n_x, n_y, u, k_n, k_s, f_n, f_s, the total
+    force on j F_x, F_y, the shear force with its dashpot f_st, lever arms a_i, a_j,
+    friction and dashpot dissipation)."""
+    d = np.sqrt(d2)
+    nx = dx / d
+    ny = dy / d
+    u = rs - d
+    tj = dtype[j]
+    kn = KN[ti, tj]
+    ks = KS[ti, tj]
+    ai = ri - 0.5 * u  # lever arm from centre i to the contact point
+    aj = rj - 0.5 * u
+    vn = dvx * nx + dvy * ny
+    vs = -dvx * ny + dvy * nx - D[SPIN, j] * aj - wi * ai
+    fn, fs, fnt, fst, de_fric, de_damp = contact_law(
+        u, vn, vs, pfs[k], kn, ks, MU[ti, tj], COH[ti, tj], dt, beta, track_energy)
+    pfs[k] = fs
+    pfn[k] = fn
+    # force on j = fnt n + fst t ; on i the opposite
+    fx = fnt * nx - fst * ny
+    fy = fnt * ny + fst * nx
+    return nx, ny, u, kn, ks, fn, fs, fx, fy, fst, ai, aj, de_fric, de_damp
+
+
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def disc_pairs_range(i0, i1, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH,
-                     dt, beta, out, energy, track_energy, overlap_limit, bad, image, h, L, csum):
+                     dt, beta, out, energy, track_energy, overlap_limit, bad):
     """Forces of the neighbour pairs of discs i0 ≤ i < i1 (half list, i < j).
 
     ``bad[0]`` receives 1 + the pair index whose overlap exceeds
-    ``overlap_limit`` × the smaller radius (instability guard).
-
-    In a periodic cell (``image`` of shape (2, pairs); (2, 0) otherwise) the branch
-    vector is d = x_j + h·k − x_i, the relative velocity gains the mean field L·d
-    (velocities are fluctuations, :mod:`balldem.kernels.cell2d`), and ``csum``
-    receives the Love–Weber sums Σ d_a f_b of the elastic forces and the affine
-    stiffness sums of the cell controller (:func:`balldem.kernels.cell2d.cell_control`).
+    ``overlap_limit`` × the smaller radius (instability guard).  (The periodic cell's
+    version, with images and the mean field, is
+    :func:`balldem.kernels.cell2d.cell_pairs_range`; both use :func:`pair_contact`.)
     """
     e_fric = 0.0
     e_damp = 0.0
-    periodic = image.shape[1] > 0
-    sxx = 0.0
-    sxy = 0.0
-    syx = 0.0
-    syy = 0.0
-    kxx = 0.0
-    kyy = 0.0
-    kxy = 0.0
     for i in range(i0, i1):
         k0 = start[i]
         k1 = start[i + 1]
@@ -132,11 +149,6 @@ def disc_pairs_range(i0, i1, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH,
             j = pj[k]
             dx = D[X, j] - xi
             dy = D[Y, j] - yi
-            if periodic:
-                kx = image[0, k]
-                ky = image[1, k]
-                dx += h[0, 0] * kx + h[0, 1] * ky
-                dy += h[1, 0] * kx + h[1, 1] * ky
             rj = D[RADIUS, j]
             rs = ri + rj
             d2 = dx * dx + dy * dy
@@ -144,47 +156,13 @@ def disc_pairs_range(i0, i1, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH,
                 pfs[k] = 0.0
                 pfn[k] = 0.0
                 continue
-            d = np.sqrt(d2)
-            nx = dx / d
-            ny = dy / d
-            u = rs - d
-            tj = dtype[j]
-            kn = KN[ti, tj]
-            ks = KS[ti, tj]
-            ai = ri - 0.5 * u  # lever arm from centre i to the contact point
-            aj = rj - 0.5 * u
-            dvx = D[VX, j] - vxi
-            dvy = D[VY, j] - vyi
-            if periodic:
-                dvx += L[0, 0] * dx + L[0, 1] * dy
-                dvy += L[1, 0] * dx + L[1, 1] * dy
-            vn = dvx * nx + dvy * ny
-            vs = -dvx * ny + dvy * nx - D[SPIN, j] * aj - wi * ai
-            fn, fs, fnt, fst, de_fric, de_damp = contact_law(
-                u, vn, vs, pfs[k], kn, ks, MU[ti, tj], COH[ti, tj], dt, beta, track_energy)
-            pfs[k] = fs
-            pfn[k] = fn
+            nx, ny, u, kn, ks, fn, fs, fx, fy, fst, ai, aj, de_fric, de_damp = pair_contact(
+                k, j, d2, dx, dy, rs, ri, rj, wi, ti, D[VX, j] - vxi, D[VY, j] - vyi, D, dtype, pfs, pfn,
+                KN, KS, MU, COH, dt, beta, track_energy)
             e_fric += de_fric
             e_damp += de_damp
             if u > overlap_limit * min(ri, rj):
                 bad[0] = k + 1
-            if periodic:
-                # the elastic force (as the measurements use) and the affine stiffness
-                # k_n a_n² + k_s a_t² per component (a = n·E·d, t·E·d; ½ for xy)
-                ex = fn * nx - fs * ny
-                ey = fn * ny + fs * nx
-                sxx += dx * ex
-                sxy += dx * ey
-                syx += dy * ex
-                syy += dy * ey
-                kxx += (kn * nx * nx + ks * ny * ny) * dx * dx
-                kyy += (kn * ny * ny + ks * nx * nx) * dy * dy
-                an = nx * dy + ny * dx
-                at = -ny * dy + nx * dx
-                kxy += 0.5 * (kn * an * an + ks * at * at)
-            # force on j = fnt n + fst t ; on i the opposite
-            fx = fnt * nx - fst * ny
-            fy = fnt * ny + fst * nx
             out[0, j] += fx
             out[1, j] += fy
             out[2, j] -= aj * fst
@@ -194,14 +172,6 @@ def disc_pairs_range(i0, i1, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH,
         out[0, i] += fxi
         out[1, i] += fyi
         out[2, i] += mi
-    if periodic:
-        csum[0] += sxx
-        csum[1] += sxy
-        csum[2] += syx
-        csum[3] += syy
-        csum[4] += kxx
-        csum[5] += kyy
-        csum[6] += kxy
     if track_energy:
         energy[E_FRICTION] += e_fric
         energy[E_CONTACT_DAMPING] += e_damp

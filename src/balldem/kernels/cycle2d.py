@@ -40,7 +40,7 @@ import numpy as np
 from numba import njit, prange
 
 from balldem.kernels.boundary2d import boundary_forces
-from balldem.kernels.cell2d import affine_since_build, cell_control
+from balldem.kernels.cell2d import C_KXX, C_KYY, STIFFNESS_EVERY, STRESS, affine_since_build, cell_control, cell_pairs_range
 from balldem.kernels.contact2d import disc_pairs_range, disc_walls, rolling_pairs_range, rolling_walls
 from balldem.kernels.history2d import history_row
 from balldem.kernels.servo2d import servo_update
@@ -238,6 +238,14 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
     eg = np.zeros((nt, 3))
     nb = sides.shape[0]
     vold = np.zeros((nb, 2))
+    # what the contact pass sums for the cell: 0 nothing (the cell is at rest), 1 its stress (for the
+    # cell's work when it moves), 2 also the stiffnesses (a held stress needs them)
+    cell_sums = 0
+    for c in range(3):
+        if cell.mode[c] == STRESS:
+            cell_sums = 2
+        elif cell.target[c] != 0.0 and cell_sums == 0:
+            cell_sums = 1
     for cyc in range(ncycles):
         # 1. boundary controllers: the servo walls' velocities from the last cycle's forces ...
         if servo.active:
@@ -260,11 +268,20 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
                 for k in range(nb):
                     vold[k, 0] = D[VX, sides[k]]
                     vold[k, 1] = D[VY, sides[k]]
+        # (the cell's stiffness sums on schedule, or while it has none)
+        new_k = cell.active and ((cell.step0 + cyc) % STIFFNESS_EVERY == 0
+                                 or (cell.status[C_KXX] == 0.0 and cell.status[C_KYY] == 0.0))
         # 2. contact forces: disc pairs in parallel chunks, then disc–wall contacts
         for t in prange(nt):
-            disc_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.fs, pairs.fn,
-                             KN, KS, MU, COH, dt, motion.beta, F[t], energy[t], track_energy,
-                             motion.overlap_limit, bad[t:t + 1], pairs.image, cell.h, cell.vel, cell.sums[t])
+            if cell.active:
+                cell_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.image,
+                                 pairs.fs, pairs.fn, KN, KS, MU, COH, dt, motion.beta, F[t], energy[t], track_energy,
+                                 motion.overlap_limit, bad[t:t + 1], cell.h, cell.vel, cell.sums[t],
+                                 cell_sums if new_k else min(cell_sums, 1))
+            else:
+                disc_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.fs,
+                                 pairs.fn, KN, KS, MU, COH, dt, motion.beta, F[t], energy[t], track_energy,
+                                 motion.overlap_limit, bad[t:t + 1])
             if materials.rolling:
                 rolling_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.fn,
                                     pairs.mr, materials.kr, KS, materials.mur, dt, F[t], energy[t], track_energy)
@@ -277,7 +294,7 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
                           wall_contacts.mr, materials.kr, KS, materials.mur, dt, F[0], energy[0], track_energy)
         # the periodic cell's controller: L of the coming step from this cycle's stress
         if cell.active:
-            wcell = cell_control(cell, nt, dt)
+            wcell = cell_control(cell, nt, dt, new_k)
             guard[0] += wcell
             if track_energy:
                 energy[0, E_CELL_WORK] += wcell

@@ -61,10 +61,16 @@ def sliding_fraction(model):
 
 def pair_gaps(model, pairs):
     """Gap of each pair of disc numbers (``pairs``: (P, 2)): centre distance − r₁ − r₂
-    (negative: overlap; thesis 8.2's gaps at the original horizontal contacts)."""
+    (negative: overlap; thesis 8.2's gaps at the original horizontal contacts); in a
+    periodic cell the distance to the nearest image."""
     from balldem.kernels import layout as L
 
     d = model.state.discs
     i, j = d.slots_of(pairs[:, 0]), d.slots_of(pairs[:, 1])
     D = d.D
-    return np.hypot(D[L.X, j] - D[L.X, i], D[L.Y, j] - D[L.Y, i]) - D[L.RADIUS, i] - D[L.RADIUS, j]
+    dx, dy = D[L.X, j] - D[L.X, i], D[L.Y, j] - D[L.Y, i]
+    if model.periodic:  # the nearest image through the cell
+        from balldem.measure.particle_stress import minimum_image
+
+        dx, dy = minimum_image(dx, dy, model.cell.h)
+    return np.hypot(dx, dy) - D[L.RADIUS, i] - D[L.RADIUS, j]

@@ -97,7 +97,11 @@ def stress_tensor(model, area="auto", region=None):
     s = np.zeros((2, 2))
     d = model.discs
     c = model.contacts
-    if c.size:
+    if c.size and model.periodic:
+        # every periodic copy of a contact point inside the region counts (a region may cross the cell's sides)
+        times = region.count_inside(c["x"], c["y"], model.cell.h).astype(float)
+        s += _branch_force_sum(times * c["lx"], times * c["ly"], c["nx"], c["ny"], c["fn"], c["fs"])
+    elif c.size:
         inside = region.contains(c["x"], c["y"])
         lx, ly = c["lx"][inside], c["ly"][inside]
         s += _branch_force_sum(lx, ly, c["nx"][inside], c["ny"][inside], c["fn"][inside], c["fs"][inside])

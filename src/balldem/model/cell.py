@@ -73,6 +73,7 @@ class CellKernel(NamedTuple):
     tolerance: float
     scale: float  # the stress the tolerance is a fraction of
     reach: float  # 2·r_max + skin at the last build
+    step0: int  # the model's step count before the first cycle of this call (the stiffness schedule)
     sums: np.ndarray  # (threads, NSUMS) written by the contact pass
     status: np.ndarray  # (NSTATUS,) counter of cycles within tolerance, last stress and stiffnesses
 
@@ -178,7 +179,9 @@ class PeriodicCell:
 
     def measured_stress(self):
         """The cell stress of the last cycle's forces (2×2, compression positive), as
-        the controller read it; NaN before the first cycle."""
+        the controller read it; NaN before the first cycle, and while the cell is at rest (no
+        component held or moving: the contact pass does not sum it then; :func:`balldem.measure.stress_tensor`
+        measures it at any time)."""
         s = self.status
         if not s[C_SXX] and not s[C_SYY] and not s[C_SXY] and not s[C_SYX] and not s[C_KXX] and not s[C_KYY]:
             return np.full((2, 2), np.nan)
@@ -228,12 +231,12 @@ class PeriodicCell:
         self.h_ref = self.h.copy()
         self.reach = 2.0 * float(D[RADIUS, :n].max()) + skin
 
-    def kernel(self, threads, dt=None, rmin=None) -> CellKernel:
+    def kernel(self, threads, dt=None, rmin=None, step0=0) -> CellKernel:
         if self._sums is None or self._sums.shape[0] != threads:
             self._sums = np.zeros((threads, NSUMS))
         if not self.active:
             return CellKernel(False, self.h, self.vel, self.h_ref, self.mode, self.target, 0.5, 0.0, 0.0, 0.0, 1.0,
-                              1.0, 0.0, self._sums, self.status)
+                              1.0, 0.0, 0, self._sums, self.status)
         cap = 0.0 if self.max_strain_rate is None else self.max_strain_rate
         speed = CAP_PER_STEP * rmin / dt if dt and rmin else 0.0
         rates = np.abs(self.target[self.mode == STRAIN_RATE])
@@ -242,7 +245,7 @@ class PeriodicCell:
         scale = self.stress_scale if self.stress_scale is not None else (
             float(np.abs(self.target[held]).max()) if held.any() else 1.0)
         return CellKernel(True, self.h, self.vel, self.h_ref, self.mode, self.target, self.gain, cap, speed, floor,
-                          self.tolerance, scale, self.reach, self._sums, self.status)
+                          self.tolerance, scale, self.reach, int(step0), self._sums, self.status)
 
     # ------------------------------------------------------------- state
     def state_arrays(self):

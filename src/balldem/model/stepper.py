@@ -144,13 +144,14 @@ class Stepper:
         boundary = m.boundary.kernel()
         servo = m.servo.kernel()
         d = s.discs
-        cell = m.cell.kernel(m.threads, dt, float(d.D[L.RADIUS, :d.n].min()) if m.periodic else None)
+        rmin = float(d.D[L.RADIUS, :d.n].min()) if m.periodic else None
+        cell = m.cell.kernel(m.threads, dt, rmin, m._steps)
         guard.begin(m, self._tables, self._wall_types)
         while done < ncycles:
             if s.contacts.stale:
                 self.rebuild()
                 boundary = m.boundary.kernel()
-                cell = m.cell.kernel(m.threads, dt, float(d.D[L.RADIUS, :d.n].min()) if m.periodic else None)
+            cell = m.cell.kernel(m.threads, dt, rmin, m._steps)  # (its step count: the stiffness schedule)
             s.contacts.set_rolling(self._rolling)  # (the moment arrays sized to the lists)
             ncols = history.width(len(s.walls)) if history is not None else 0
             rows = np.empty((ncycles - done if history is not None else 0, ncols))

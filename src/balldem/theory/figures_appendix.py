@@ -96,6 +96,7 @@ def figure_8_5(
     *,
     corrected_peak=None,
     title: str | None = None,
+    others=(),
 ) -> Figure:
     """Theoretical stress ratio and volumetric strain against axial strain (fig 8.5).
 
@@ -113,7 +114,10 @@ def figure_8_5(
     ``(axial_strain, ratio)`` (fraction, ratio) of the finite-strain-corrected peak
     (:func:`hexagonal_discs.peak_stress_ratio_deformed` at the simulation's peak
     strains), drawn as a marker.  ``title``: the text over the ratio panel (default:
-    the parameters).
+    the parameters).  ``others``: further runs on their own strain axes, each a mapping
+    with ``"label"``, ``"axial_strain"``, ``"stress_ratio"`` and optionally
+    ``"volumetric_strain"`` (fractions from the isotropic point), e.g. the same test in
+    a periodic cell, without boundaries (:mod:`balldem.experiments.periodic`).
     """
     curve = hx.theoretical_curve(kn, ks, cell_stress, diameter, mu, strain_max)
     fig = Figure(figsize=(10.0, 7.5), layout="constrained")
@@ -144,6 +148,15 @@ def figure_8_5(
         if s_vol is not None:
             style = dict(ls="none", marker=".", ms=3) if points else dict(color="C0", lw=1.3)
             ax_v.plot(100 * s_eps, 100 * s_vol, label=v_label, **style)
+    for other in others:
+        o_eps = 100 * np.asarray(other["axial_strain"], float)
+        o_ratio = np.asarray(other["stress_ratio"], float)
+        ax_r.plot(o_eps, o_ratio, color="C3", lw=1.4, label=other["label"])
+        if np.isfinite(o_ratio).any():
+            top = max(top, float(np.nanmax(o_ratio)))
+        if other.get("volumetric_strain") is not None:
+            ax_v.plot(o_eps, 100 * np.asarray(other["volumetric_strain"], float), color="C3", lw=1.2,
+                      label=other["label"].split("\n")[0])
     if corrected_peak is not None:
         c_eps, c_ratio = (float(v) for v in corrected_peak)
         if np.isfinite(c_ratio):

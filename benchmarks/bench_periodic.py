@@ -1,0 +1,86 @@
+"""The cost of the periodic cell (issue 12, point 9): the same compressed hexagonal packing
+in a box (the static benchmark's scene, `balldem.experiments.benchmark.build`: the outer ring
+of discs fixed) and filling a periodic cell (`balldem.Model(..., periodic=True)`, every disc
+free, contacts across the cell's sides, the cell's stress control running every cycle and
+holding the isotropic stress of the packing), timed in the same process, alternately, best of
+three runs of at least ``--seconds`` each.  The target: the periodic cell costs at most 10 %
+more per disc-step.
+
+Usage:  python benchmarks/bench_periodic.py [--sizes 100000] [--threads 1 2] [--seconds 1.0] [--json FILE]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import platform
+import sys
+
+import numpy as np
+
+from balldem import Model, measure
+from balldem.experiments.benchmark import build as build_box
+from balldem.experiments.benchmark import time_cycles
+
+SPACING = 1.0 - 1e-3  # as the static benchmark: every contact overlaps 2e-3
+
+
+def build_cell(n_target, threads):
+    """The lattice of the static benchmark (radius 1, spacing 2·SPACING, the same
+    materials, damping and FRACTION) filling a periodic cell (an even number of rows)."""
+    side = max(int(math.sqrt(n_target)), 4)
+    ncols, nrows = side, max(int(round(n_target / side)), 4)
+    nrows += nrows % 2
+    w, h = 2.0 * SPACING * ncols, math.sqrt(3.0) * SPACING * nrows
+    m = Model(w, h, periodic=True, threads=threads)
+    m.PARALLEL_MIN_DISCS = 0
+    m.set_type(1, radius=1.0, density=1.0, normal_stiffness=1.5e6, shear_stiffness=1.5e6, friction=0.3)
+    r, c = np.meshgrid(np.arange(nrows), np.arange(ncols), indexing="ij")
+    m.create_discs((SPACING * (1.0 + 2.0 * c + r % 2)).ravel(), (SPACING * (0.5 + math.sqrt(3.0) * r)).ravel(), 1)
+    m.set_damping(0.5, 0.5, 0, 1)
+    m.fraction = 0.1
+    m.cycle(1)
+    s = measure.stress_tensor(m)  # hold the stress the lattice has: the controller works every cycle
+    m.set_cell_control(stress={"xx": float(s[0, 0]), "yy": float(s[1, 1])})
+    return m
+
+
+def timed(m, seconds):
+    m.cycle(5)  # compile (cached), first build
+    cycles, best, rebuilds = time_cycles(m, seconds, 3)
+    return {"n": int(m.n), "cycles": cycles, "seconds": best, "disc_steps_per_s": cycles * m.n / best,
+            "rebuilds_during_timing": rebuilds, "contacts_per_disc": 2 * m.contact_count()[0] / m.n}
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--sizes", type=int, nargs="+", default=[100_000])
+    p.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    p.add_argument("--seconds", type=float, default=1.0)
+    p.add_argument("--json", help="also write the results to this JSON file")
+    args = p.parse_args(argv)
+    if any(n < 100 for n in args.sizes) or any(t < 1 for t in args.threads) or not args.seconds > 0:
+        print("bench_periodic: sizes must be at least 100, threads at least 1, seconds positive", file=sys.stderr)
+        return 2
+    rows = []
+    print(f"{'N':>9} {'threads':>7} {'box':>12} {'periodic':>12} {'cost':>7}")
+    for n in args.sizes:
+        for t in args.threads:
+            box, cell = build_box(n, t), build_cell(n, t)
+            b, c = timed(box, args.seconds), timed(cell, args.seconds)
+            b2, c2 = timed(box, args.seconds), timed(cell, args.seconds)  # alternately: the best of both rounds
+            b = max(b, b2, key=lambda r: r["disc_steps_per_s"])
+            c = max(c, c2, key=lambda r: r["disc_steps_per_s"])
+            cost = b["disc_steps_per_s"] / c["disc_steps_per_s"] - 1.0
+            rows.append({"threads": t, "box": b, "periodic": c, "extra_cost": cost})
+            print(f"{c['n']:>9} {t:>7} {b['disc_steps_per_s']:>12.3e} {c['disc_steps_per_s']:>12.3e} "
+                  f"{100 * cost:>+6.1f}%", flush=True)
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump({"machine": platform.platform(), "python": sys.version.split()[0], "rows": rows}, fh, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
