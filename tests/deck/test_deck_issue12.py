@@ -159,6 +159,15 @@ def test_fabric_of_a_hexagonal_lattice_is_isotropic(tmp_path):
     assert "fabric at cycle" in log and "108 disc-disc contacts carrying force, coordination 6" in log
 
 
+def test_rose_pictures(tmp_path):
+    run(lattice_deck(CONSOLIDATE + "ROSE\n1\nROSE\nSVG 1 0\nSTOP\n"), tmp_path)
+    plots = sorted(p.name for p in (tmp_path / "run" / "plots").iterdir())
+    cycle = rows(tmp_path / "run" / "cell.csv")[-1]["cycle"]
+    assert plots == [f"rose-0001-c{int(cycle):07d}.png", f"rose-0002-c{int(cycle):07d}.svg"]
+    assert (tmp_path / "run" / "plots" / plots[0]).read_bytes()[:4] == b"\x89PNG"
+    assert "rose diagram plots/rose-0002" in (tmp_path / "run" / "log.txt").read_text()
+
+
 def test_fabric_row_is_the_measure_functions(tmp_path):
     d = run(lattice_deck(CONSOLIDATE + COMPRESS + "FABRIC\nFABRIC 1\nSTOP\n"), tmp_path)
     m = d.model

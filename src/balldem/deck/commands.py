@@ -743,6 +743,19 @@ COMMANDS: tuple[Command, ...] = (
         example="FABRIC",
         python="balldem.measure.fabric.microstructure(model, walls=bool(IWALL)); "
                "balldem.measure.fabric_tensor(model, weighted=True)"),
+    Command(
+        "ROSE", "a rose diagram of the contact normals", "none (issue 12; Rothenburg & Bathurst 1989)",
+        (_p("MEDIA", "media", "output format: 1 PNG, 2 PDF, 3 SVG (or the word), as PLOT"),
+         _p("IWEIGHT", "int", "1: weight each contact by its normal force (default 0)", check="flag"),
+         _p("IWALL", "int", "1: count the disc–wall contacts too (default 0)", check="flag")),
+        optional=2, extension=True,
+        doc="A balldem addition beside FABRIC: draws now the polar histogram of the directions of the "
+            "contact normals carrying force (each contact half at θ and half at θ + π, 36 bins of 10°, as a "
+            "density per radian) with the second-order Fourier approximation (1/2π)[1 + a cos 2(θ − θa)] "
+            "of the fabric tensor over it and the isotropic density dashed, into "
+            "`plots/rose-KKKK-cCCCCCCC.EXT` (picture KKKK at cycle CCCCCCC).  See `balldem.plot.rose`.",
+        example="ROSE\n1 1",
+        python="balldem.plot.rose.rose_diagram(model, weighted=bool(IWEIGHT), walls=bool(IWALL)).savefig(path)"),
 )
 
 BY_NAME = {c.name: c for c in COMMANDS}

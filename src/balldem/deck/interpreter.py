@@ -86,7 +86,7 @@ class RunState:
     """The deck interpreter's own settings; JSON-able, stored in the restart file."""
 
     FIELDS = ("heading", "nbox", "history_interval", "plot_interval", "plot_format", "window",
-              "record_interval", "reference", "corners", "platens", "go_count", "plot_count", "dump_count")
+              "record_interval", "reference", "corners", "platens", "go_count", "plot_count", "dump_count", "rose_count")
 
     def __init__(self):
         self.heading = ""
@@ -102,6 +102,7 @@ class RunState:
         self.go_count = 0
         self.plot_count = 0
         self.dump_count = 0
+        self.rose_count = 0  # ROSE pictures (restart files written before ROSE have none: 0)
 
     def to_json(self):
         return {"version": STATE_VERSION, **{k: getattr(self, k) for k in self.FIELDS}}
@@ -805,3 +806,15 @@ class Interpreter:
                  f"{fa.stress_ratio_estimate:.5g}; {ms.force_chains} force chains "
                  f"({ms.force_chain_fraction:.3g} of the discs)")
 
+
+    def do_rose(self, st):
+        from balldem.plot.rose import rose_diagram
+
+        v = st.values
+        s = self.state
+        s.rose_count += 1
+        path = self.out.plots / f"rose-{s.rose_count:04d}-c{self.model.cycles:07d}.{v['MEDIA']}"
+        fig = rose_diagram(self.model, weighted=bool(v["IWEIGHT"]), walls=bool(v["IWALL"]))
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(path, format=v["MEDIA"])
+        self.say(f"rose diagram {path.relative_to(self.out.path)}")

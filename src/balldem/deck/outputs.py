@@ -7,7 +7,7 @@ file              BALL channel                      contents
 ``contacts.csv``  3 total contacts                  non-zero contacts after each CYCLE, GO and PRINT CONT
 ``history.csv``   4 history                         every HISTORY REPEAT cycles: each wall's variables and forces
 ``summary.csv``   5 stress-ratio/strain summary     one row per GO
-``plots/``        7 plot file                       the pictures of PLOT
+``plots/``        7 plot file                       the pictures of PLOT (and of ROSE)
 ``record.csv``    9 full record                     one row every RECORD cycles
 ``cell.csv``      —                                 periodic cell: after each CYCLE and REACH, every RECORD cycles
 ``fabric.csv``    —                                 one row per FABRIC
@@ -47,7 +47,7 @@ LOG_NAME = "log.txt"
 OUTPUT_NAMES = (LOG_NAME, "contacts.csv", "history.csv", "summary.csv", "record.csv", "summary.columns.json",
                 "record.columns.json", "cell.csv", "fabric.csv", RESTART_NAME)
 OUTPUT_PATTERNS = ("dump-*.csv", "*.previous.csv")
-PLOT_PATTERNS = ("plot-*.png", "plot-*.pdf", "plot-*.svg")
+PLOT_PATTERNS = ("plot-*.png", "plot-*.pdf", "plot-*.svg", "rose-*.png", "rose-*.pdf", "rose-*.svg")
 
 
 def os_message(exc: OSError) -> str:
