@@ -30,7 +30,7 @@ positive; strains engineering strains of the cell from the isotropic point (the 
 of consolidation), compression positive, in per cent; ``stress_ratio`` is σ_yy/σ_xx;
 friction angles sin φ = (σ1 − σ3)/(σ1 + σ3) of the principal stresses; the
 critical-state angle is the mean over the last fifth of the strain.  The strain
-rate follows from the inertial number I = ε̇·d̄·√(ρ/σ_c) (da Cruz et al. 2005)
+rate is the cell's true (logarithmic) rate −L_yy, constant; it follows from the inertial number I = ε̇·d̄·√(ρ/σ_c) (da Cruz et al. 2005)
 asked for (``inertial_number``, default 10⁻⁴); local damping 0.7 (PFC's and YADE's
 default for quasi-static tests) damps the fluctuations, not the cell's motion.
 ``rate_check=True`` reruns the test at half the strain rate and reports how much
@@ -136,6 +136,8 @@ class PeriodicParameters:
             raise InputError(argument="n_discs", reason=f"must be at least 20, got {p.n_discs!r}")
         if not p.radius_ratio >= 1:
             raise InputError(argument="radius_ratio", reason=f"must be at least 1, got {p.radius_ratio!r}")
+        if not p.max_axial_strain < 100:
+            raise InputError(argument="max_axial_strain", reason=f"must be below 100 (per cent), got {p.max_axial_strain!r}")
         if not 0 <= p.local_damping < 1:
             raise InputError(argument="local_damping", reason=f"must be in [0, 1), got {p.local_damping!r}")
         return p
@@ -341,7 +343,9 @@ def _run(p, keep_model, log):
     m.reset_cell_strain()
     m.set_cell_control(stress={"xx": p.cell_stress}, strain_rate={"yy": rate, "xy": 0.0}, tolerance=p.tolerance,
                        window=p.window)
-    total = int(math.ceil(p.max_axial_strain / 100.0 / (rate * m.timestep)))
+    # the cell shrinks at the true (logarithmic) rate ε̇ = −L_yy: h_yy = h₀ exp(−ε̇t), so the engineering
+    # strain e is reached at t = −ln(1 − e)/ε̇
+    total = int(math.ceil(-math.log(1.0 - p.max_axial_strain / 100.0) / (rate * m.timestep)))
     every = max(1, total // p.records)
     rows = [_row(m, p, 0, rate)]
     best = (-np.inf, None)
