@@ -139,10 +139,10 @@ def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, 
             rs = ri + rj
             d2 = dx * dx + dy * dy + dz * dz
             if d2 >= rs * rs:
-                P[k, P_FSX] = 0.0
-                P[k, P_FSY] = 0.0
-                P[k, P_FSZ] = 0.0
-                P[k, P_FN] = 0.0
+                P[P_FSX, k] = 0.0
+                P[P_FSY, k] = 0.0
+                P[P_FSZ, k] = 0.0
+                P[P_FN, k] = 0.0
                 continue
             d = np.sqrt(d2)
             inv = 1.0 / d
@@ -178,15 +178,15 @@ def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, 
             vtx = vx - vn * nx
             vty = vy - vn * ny
             vtz = vz - vn * nz
-            fsx, fsy, fsz = shear_update(P[k, P_FSX], P[k, P_FSY], P[k, P_FSZ], rx, ry, rz, tw, nx, ny, nz,
+            fsx, fsy, fsz = shear_update(P[P_FSX, k], P[P_FSY, k], P[P_FSZ, k], rx, ry, rz, tw, nx, ny, nz,
                                          vtx, vty, vtz, ks, dt)
             fn = kn * u
             fsx, fsy, fsz, ftx, fty, ftz, de, sliding = coulomb(fsx, fsy, fsz, MU[ti, tj] * fn + COH[ti, tj], ks,
                                                                 vtx, vty, vtz, beta, track_energy)
-            P[k, P_FSX] = fsx
-            P[k, P_FSY] = fsy
-            P[k, P_FSZ] = fsz
-            P[k, P_FN] = fn
+            P[P_FSX, k] = fsx
+            P[P_FSY, k] = fsy
+            P[P_FSZ, k] = fsz
+            P[P_FN, k] = fn
             fnt = fn - beta * kn * vn
             if track_energy:
                 e_fric += de
@@ -246,10 +246,10 @@ def sphere_walls(D, dtype, wtype, WL, wc_sphere, wc_wall, WP, KN, KS, MU, COH, d
         ri = D[RADIUS, i]
         h = (D[X, i] - WL[W_PX, w]) * nx + (D[Y, i] - WL[W_PY, w]) * ny + (D[Z, i] - WL[W_PZ, w]) * nz
         if h >= ri:
-            WP[k, P_FSX] = 0.0
-            WP[k, P_FSY] = 0.0
-            WP[k, P_FSZ] = 0.0
-            WP[k, P_FN] = 0.0
+            WP[P_FSX, k] = 0.0
+            WP[P_FSY, k] = 0.0
+            WP[P_FSZ, k] = 0.0
+            WP[P_FN, k] = 0.0
             continue
         u = ri - h
         ti = dtype[i]
@@ -269,15 +269,15 @@ def sphere_walls(D, dtype, wtype, WL, wc_sphere, wc_wall, WP, KN, KS, MU, COH, d
         vty = vy - vn * ny
         vtz = vz - vn * nz
         tw = 0.5 * dt * (wx * nx + wy * ny + wz * nz)
-        fsx, fsy, fsz = shear_update(WP[k, P_FSX], WP[k, P_FSY], WP[k, P_FSZ], 0.0, 0.0, 0.0, tw, nx, ny, nz,
+        fsx, fsy, fsz = shear_update(WP[P_FSX, k], WP[P_FSY, k], WP[P_FSZ, k], 0.0, 0.0, 0.0, tw, nx, ny, nz,
                                      vtx, vty, vtz, ks, dt)
         fn = kn * u
         fsx, fsy, fsz, ftx, fty, ftz, de, sliding = coulomb(fsx, fsy, fsz, MU[ti, tw_] * fn + COH[ti, tw_], ks,
                                                             vtx, vty, vtz, beta, track_energy)
-        WP[k, P_FSX] = fsx
-        WP[k, P_FSY] = fsy
-        WP[k, P_FSZ] = fsz
-        WP[k, P_FN] = fn
+        WP[P_FSX, k] = fsx
+        WP[P_FSY, k] = fsy
+        WP[P_FSZ, k] = fsz
+        WP[P_FN, k] = fn
         fnt = fn - beta * kn * vn
         if track_energy:
             e_fric += de

@@ -431,7 +431,7 @@ class Model:
         the last cycle) is positive."""
         self._ensure_lists()
         c = self.contacts_state
-        return int(np.count_nonzero(c.P[:, L.P_FN] > 0)), int(np.count_nonzero(c.wall_P[:, L.P_FN] > 0))
+        return int(np.count_nonzero(c.P[L.P_FN] > 0)), int(np.count_nonzero(c.wall_P[L.P_FN] > 0))
 
     def _sliding(self, P, ti, tj):
         _, _, MU, COH = self.types.pair_tables()
@@ -447,7 +447,7 @@ class Model:
         sliding)."""
         self._ensure_lists()
         s, c = self.state, self.contacts_state
-        live = np.nonzero(c.P[:, L.P_FN] > 0)[0]
+        live = np.nonzero(c.P[L.P_FN] > 0)[0]
         i = np.repeat(np.arange(s.n), np.diff(c.start))[live]
         j = c.pj[live].astype(np.int64)
         D = s.D
@@ -459,7 +459,7 @@ class Model:
         a_, b_ = s.order[i] + 1, s.order[j] + 1
         flip = a_ > b_  # reported with sphere1 < sphere2: the force on the other one
         sign = np.where(flip, -1.0, 1.0)
-        P = c.P[live]
+        P = c.P[:, live].T
         out = np.zeros(live.size, CONTACT_DTYPE)
         out["sphere1"] = np.minimum(a_, b_)
         out["sphere2"] = np.maximum(a_, b_)
@@ -482,7 +482,7 @@ class Model:
         (shear force on the sphere), sliding)."""
         self._ensure_lists()
         s, c, W = self.state, self.contacts_state, self.walls_table.data
-        live = np.nonzero(c.wall_P[:, L.P_FN] > 0)[0]
+        live = np.nonzero(c.wall_P[L.P_FN] > 0)[0]
         i = c.wall_sphere[live].astype(np.int64)
         w = c.wall_index[live].astype(np.int64)
         out = np.zeros(live.size, WALL_CONTACT_DTYPE)
@@ -491,7 +491,7 @@ class Model:
         nrm = np.stack([W[L.W_NX + a, w] for a in range(3)], axis=1)
         h = sum((s.D[L.X + a, i] - W[L.W_PX + a, w]) * nrm[:, a] for a in range(3))
         u = s.D[L.RADIUS, i] - h
-        P = c.wall_P[live]
+        P = c.wall_P[:, live].T
         for a, ax in enumerate("xyz"):
             out[ax] = s.D[L.X + a, i] - (s.D[L.RADIUS, i] - 0.5 * u) * nrm[:, a]
             out["n" + ax] = nrm[:, a]

@@ -215,7 +215,7 @@ def carry_pair_records(n, old_start, old_pj, old_P, start, pj):
     """The per-pair records of the old CSR list carried to the same pairs of the new one
     (zero for new pairs): both are sorted by j within each row, so one merge finds them
     (a pair has one image, so j alone identifies it)."""
-    P = np.zeros((pj.shape[0], NPAIR))
+    P = np.zeros((NPAIR, pj.shape[0]))
     nold = old_start.shape[0] - 1
     for i in range(min(n, nold)):
         a = old_start[i]
@@ -226,7 +226,7 @@ def carry_pair_records(n, old_start, old_pj, old_P, start, pj):
                 a += 1
             if a < a1 and old_pj[a] == j:
                 for f in range(NPAIR):
-                    P[k, f] = old_P[a, f]
+                    P[f, k] = old_P[f, a]
     return P
 
 
@@ -277,7 +277,7 @@ def build_wall_pairs(n, D, WL, skin, old_sphere, old_wall, old_P):
                         sphere[cnt] = i
                         wall[cnt] = w
                     cnt += 1
-    P = np.zeros((cnt, NPAIR))
+    P = np.zeros((NPAIR, cnt))
     a = 0
     for k in range(cnt):
         while a < old_sphere.shape[0] and (old_sphere[a] < sphere[k] or
@@ -285,7 +285,7 @@ def build_wall_pairs(n, D, WL, skin, old_sphere, old_wall, old_P):
             a += 1
         if a < old_sphere.shape[0] and old_sphere[a] == sphere[k] and old_wall[a] == wall[k]:
             for f in range(NPAIR):
-                P[k, f] = old_P[a, f]
+                P[f, k] = old_P[f, a]
     for w in range(nw):
         WL[W_PX_REF, w] = WL[W_PX, w]
         WL[W_PY_REF, w] = WL[W_PY, w]
@@ -309,8 +309,8 @@ def permute_pairs(perm, start, pj, img, P):
     j_new = np.where(flip, a, b)
     img2 = np.where(flip, 26 - img.astype(np.int64), img).astype(np.int8)
     P2 = P.copy()
-    P2[flip, :3] *= -1.0
+    P2[:3, flip] *= -1.0
     o = np.lexsort((j_new, i_new))
     start2 = np.zeros(n + 1, np.int64)
     np.cumsum(np.bincount(i_new, minlength=n), out=start2[1:])
-    return start2, j_new[o].astype(np.int32), img2[o], np.ascontiguousarray(P2[o])
+    return start2, j_new[o].astype(np.int32), img2[o], np.ascontiguousarray(P2[:, o])

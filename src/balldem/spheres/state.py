@@ -133,10 +133,10 @@ class ContactState:
         self.start = np.zeros(1, np.int64)
         self.pj = np.zeros(0, np.int32)
         self.img = np.zeros(0, np.int8)
-        self.P = np.zeros((0, L.NPAIR))
+        self.P = np.zeros((L.NPAIR, 0))
         self.wall_sphere = np.zeros(0, np.int32)
         self.wall_index = np.zeros(0, np.int32)
-        self.wall_P = np.zeros((0, L.NPAIR))
+        self.wall_P = np.zeros((L.NPAIR, 0))
         self.stale = True
         self.rebuilds = 0
 
@@ -145,7 +145,7 @@ class ContactState:
 
     def rebuild(self, n, D, walls, skin, lengths):
         old = (self.start, self.pj, self.P) if self.start.shape[0] == n + 1 else \
-            (np.zeros(1, np.int64), np.zeros(0, np.int32), np.zeros((0, L.NPAIR)))
+            (np.zeros(1, np.int64), np.zeros(0, np.int32), np.zeros((L.NPAIR, 0)))
         self.start, self.pj, self.img, self.P = build_pairs(n, D, skin, lengths, *old)
         self.wall_sphere, self.wall_index, self.wall_P = build_wall_pairs(
             n, D, walls, skin, self.wall_sphere, self.wall_index, self.wall_P)
@@ -163,7 +163,7 @@ class ContactState:
             o = np.lexsort((self.wall_index, s))
             self.wall_sphere = s[o].astype(np.int32)
             self.wall_index = self.wall_index[o]
-            self.wall_P = np.ascontiguousarray(self.wall_P[o])
+            self.wall_P = np.ascontiguousarray(self.wall_P[:, o])
 
     def pair_slots(self, k):
         i = int(np.searchsorted(self.start, k, side="right") - 1)
