@@ -123,9 +123,10 @@ def test_constant_lateral_stress_compression_raises_the_stress_ratio(tmp_path):
 
 
 def test_reach_runs_nothing_when_reached_and_reports_a_miss(tmp_path):
-    text = lattice_deck(CONSOLIDATE + "REACH\n1000\nCELL\nSTRESS 8000.0 STRESS 8000.0\nREACH\n30 10\nSTOP\n")
+    text = lattice_deck("REACH\n1000\n" + CONSOLIDATE + "REACH\n1000\nCELL\nSTRESS 8000.0 STRESS 8000.0\nREACH\n30 10\nSTOP\n")
     d = run(text, tmp_path)
     log = (tmp_path / "run" / "log.txt").read_text()
+    assert "the cell holds no stress (every component of CELL is a strain rate, or there was no CELL)" in log
     assert "reached their targets after 0 cycles" in log
     assert "did NOT reach their targets after 30 cycles" in log and "(at most NMAX = 30 cycles)" in log
     assert not d.model.cell_reached
@@ -314,6 +315,14 @@ def test_placement_shortfall_stops_the_run_with_a_message(tmp_path):
     assert msg.startswith("<deck>:13: GENERATE: random placement stopped: disc ")
     assert "found no room in NTRY = 50 tries" in msg and "nothing was created" in msg
     assert "ERROR: <deck>:13: GENERATE" in (tmp_path / "run" / "log.txt").read_text()
+
+
+def test_discs_too_small_for_the_placement_grid(tmp_path):
+    text = "START\n10 10 0 100 0\nheading\nPERIODIC\n" + MATERIAL + "GENERATE\nUNIFORM 1E-9 2E-9 10 1 1\n"
+    with pytest.raises(DeckError) as e:
+        run(text, tmp_path)
+    assert str(e.value).startswith("<deck>:13: GENERATE: the discs (radii 1e-09 to 2e-09) are too small for the "
+                                   "region")
 
 
 def test_cli_refusal_exit_status_and_no_traceback(tmp_path):

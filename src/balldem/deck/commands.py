@@ -660,7 +660,7 @@ COMMANDS: tuple[Command, ...] = (
             "all) until the control says its target is reached: in a periodic cell CELL's (every held "
             "stress within its tolerance for NWINDOW cycles, `Model.cell_reached`), otherwise SERVO's "
             "(every servo wall within its tolerance, `Model.servo_reached()`).  Checked before every chunk, "
-            "so REACH runs no cycle when the target is reached already.  The log says whether it was "
+            "so REACH runs no cycle when the target is reached already (nor when CELL holds no stress).  The log says whether it was "
             "reached and after how many cycles; a target not reached in NMAX cycles is not an error (the "
             "log says so and the deck goes on).  A row is added to the total contacts file (and, in a "
             "periodic cell, to `cell.csv`).  It needs CELL or SERVO before it.",

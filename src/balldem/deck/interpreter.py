@@ -677,6 +677,10 @@ class Interpreter:
             what, reached = "the servo walls' stresses", m.servo_reached
         else:
             raise DeckError(f"{st.where}: REACH: {REACH_NEEDS_CONTROL}")
+        if m.periodic and not m.cell.control()["stress"]:
+            self.say("the cell holds no stress (every component of CELL is a strain rate, or there was no CELL): "
+                     "there is no target to reach; no cycles run")
+            return
         t0 = time.perf_counter()
         done = 0
         while not reached() and done < nmax:
@@ -742,6 +746,10 @@ class Interpreter:
                 "0.55: ask for less (a smaller AMOUNT) and compact (COMPACT), or raise NTRY") from None
         except InputError as exc:
             raise self.refusal(st, exc, params) from None
+        except (ValueError, MemoryError):  # the placement's grid, cells of the largest diameter over the region
+            raise DeckError(f"{st.where}: GENERATE: the discs (radii {dist.rmin:.6g} to {dist.rmax:.6g}) are too small "
+                            "for the region: the placement's grid of cells one largest diameter wide does not fit "
+                            "in memory; use larger discs or a smaller region") from None
         x0, y0, x1, y1 = placed.box
         self.say(f"{placed.n} discs placed (discs {placed.numbers[0]} to {placed.numbers[-1]}) in "
                  f"{x0:.6g} <= x <= {x1:.6g}, {y0:.6g} <= y <= {y1:.6g}: {dist.describe()}; radii "
