@@ -17,17 +17,20 @@ Per contact, with unit normal n from body i to body j (from the wall to the sphe
   model: shear force" (``ScGeom::rotate``; also Šmilauer & Chareyre 2010, and the PFC3D
   manual, "Contact models: linear", which rotates the shear force the same way):
 
-  1. F_s ← F_s − F_s × (n_old × n), the rotation that takes the old normal to the new;
-  2. F_s ← F_s − F_s × (½Δt ((ω_i + ω_j)·n) n), the rigid twist about n at the mean spin;
+  1. F_s is turned by the rotation vector n_old × n, the rotation that takes the old
+     normal to the new;
+  2. F_s is turned by ½Δt ((ω_i + ω_j)·n) n, the rigid twist about n at the mean spin;
 
-  then its normal component, left by the first-order rotations, is removed, so F_s
-  stays exactly in the contact plane, and it is scaled back to its size before the
-  rotations (a rotation keeps the size; the first-order formulas grow it by 1 + O(θ²)
-  a step, 0.3 % over a quarter turn in 400 steps, tests/spheres/test_collisions.py;
-  LIGGGHTS rescales its rotated shear history the same way).  n_old, the normal of the previous step, is not
+  Yade writes each turn linearised, F_s ← F_s − F_s × θ; here it is the rotation itself
+  (Rodrigues' formula with its factors to second order in the angle,
+  :func:`rotate`), which keeps the size of F_s as a rigid rotation must (the linearised
+  form grows it by 1 + O(θ²) a step: 0.3 % over a quarter turn in 400 steps,
+  tests/spheres/test_collisions.py).  The normal component left over by the
+  approximations of n_old × n below is then removed, so F_s stays exactly in the
+  contact plane.  n_old, the normal of the previous step, is not
   stored: central differences moved the centres by exactly v Δt, so d_old = d − Δv Δt
-  and n_old × n = (d_old × d)/(|d_old||d|) = Δt (d × Δv)/d² to first order in the
-  rotation (as the rotation formula itself; the next term is of second order);
+  and n_old × n = (d_old × d)/(|d_old||d|) ≈ Δt (d × Δv)/d² (the sine of the angle times
+  the axis, with d² for |d_old||d|: the difference is of second order in the step);
 * Coulomb limit |F_s| ≤ μ F_n + c (cohesion c) on the elastic normal force: beyond
   it F_s is scaled back onto the limit; the shear dashpot −β k_s v_t is not applied
   while sliding (thesis 8.1.1);
@@ -53,32 +56,35 @@ assert NPAIR == 4
 
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath={"nsz", "contract"})
+def rotate(fx, fy, fz, ax, ay, az):
+    """(fx, fy, fz) turned by the rotation vector a (angle φ = |a| about a/φ): Rodrigues'
+    formula F' = F + (sin φ/φ) a × F + ((1 − cos φ)/φ²) a × (a × F), the two factors by
+    their series to φ² (1 − φ²/6 and 1/2 − φ²/24: a rotation to O(φ⁵), so the size of F is
+    kept to O(φ⁶) a step).  Its linearisation F + a × F = F − F × a is Yade's form."""
+    p2 = ax * ax + ay * ay + az * az
+    c1 = 1.0 - p2 * (1.0 / 6.0)
+    c2 = 0.5 - p2 * (1.0 / 24.0)
+    ux = ay * fz - az * fy
+    uy = az * fx - ax * fz
+    uz = ax * fy - ay * fx
+    wx = ay * uz - az * uy
+    wy = az * ux - ax * uz
+    wz = ax * uy - ay * ux
+    return fx + c1 * ux + c2 * wx, fy + c1 * uy + c2 * wy, fz + c1 * uz + c2 * wz
+
+
+@njit(cache=True, inline="always", error_model="numpy", fastmath={"nsz", "contract"})
 def shear_update(fx, fy, fz, rx, ry, rz, tw, nx, ny, nz, vtx, vty, vtz, ks, dt):
     """The shear force carried from the last step (fx, fy, fz), turned by the rotation
     (rx, ry, rz) = n_old × n, then twisted about n by the angle ``tw``, projected onto the
-    plane normal to n, scaled back to its size, and incremented by −k_s v_t Δt (see the
-    module docstring)."""
-    # 1. F ← F − F × (n_old × n)
-    ax = fx - (fy * rz - fz * ry)
-    ay = fy - (fz * rx - fx * rz)
-    az = fz - (fx * ry - fy * rx)
-    # 2. F ← F − F × (tw n)
-    bx = ax - tw * (ay * nz - az * ny)
-    by = ay - tw * (az * nx - ax * nz)
-    bz = az - tw * (ax * ny - ay * nx)
-    # the normal component the first-order rotations leave ...
+    plane normal to n, and incremented by −k_s v_t Δt (see the module docstring)."""
+    # 1. the rotation taking n_old to n
+    ax, ay, az = rotate(fx, fy, fz, rx, ry, rz)
+    # 2. the rigid twist about n
+    bx, by, bz = rotate(ax, ay, az, tw * nx, tw * ny, tw * nz)
+    # the normal component left (n_old × n is the sine of the angle, and d² stands for |d_old||d|)
     p = bx * nx + by * ny + bz * nz
-    bx -= p * nx
-    by -= p * ny
-    bz -= p * nz
-    # ... and their growth of the size, 1 + O(θ²) a step, undone: a rotation keeps it
-    b2 = bx * bx + by * by + bz * bz
-    if b2 > 0.0:
-        g = np.sqrt((fx * fx + fy * fy + fz * fz) / b2)
-        bx *= g
-        by *= g
-        bz *= g
-    return bx - ks * vtx * dt, by - ks * vty * dt, bz - ks * vtz * dt
+    return bx - p * nx - ks * vtx * dt, by - p * ny - ks * vty * dt, bz - p * nz - ks * vtz * dt
 
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath={"nsz", "contract"})
