@@ -21,8 +21,10 @@ Per contact, with unit normal n from body i to body j (from the wall to the sphe
      normal to the new;
   2. F_s is turned by ½Δt ((ω_i + ω_j)·n) n, the rigid twist about n at the mean spin;
 
-  Yade writes each turn linearised, F_s ← F_s − F_s × θ; here it is the rotation itself
-  (Rodrigues' formula with its factors to second order in the angle,
+  Yade applies the two turns one after the other, each linearised, F_s ← F_s − F_s × θ;
+  here they are composed into one rotation vector θ = n_old × n + ½Δt((ω_i + ω_j)·n) n
+  (the same to first order in the step, as Yade's) and F_s is turned by the rotation
+  itself (Rodrigues' formula with its factors to second order in the angle,
   :func:`rotate`), which keeps the size of F_s as a rigid rotation must (the linearised
   form grows it by 1 + O(θ²) a step: 0.3 % over a quarter turn in 400 steps,
   tests/spheres/test_collisions.py).  The normal component left over by the
@@ -78,10 +80,9 @@ def shear_update(fx, fy, fz, rx, ry, rz, tw, nx, ny, nz, vtx, vty, vtz, ks, dt):
     """The shear force carried from the last step (fx, fy, fz), turned by the rotation
     (rx, ry, rz) = n_old × n, then twisted about n by the angle ``tw``, projected onto the
     plane normal to n, and incremented by −k_s v_t Δt (see the module docstring)."""
-    # 1. the rotation taking n_old to n
-    ax, ay, az = rotate(fx, fy, fz, rx, ry, rz)
-    # 2. the rigid twist about n
-    bx, by, bz = rotate(ax, ay, az, tw * nx, tw * ny, tw * nz)
+    # the two turns composed into one rotation vector (to first order, as each is taken):
+    # n_old × n, which takes the old normal to the new, and the rigid twist tw n about n
+    bx, by, bz = rotate(fx, fy, fz, rx + tw * nx, ry + tw * ny, rz + tw * nz)
     # the normal component left (n_old × n is the sine of the angle, and d² stands for |d_old||d|)
     p = bx * nx + by * ny + bz * nz
     return bx - p * nx - ks * vtx * dt, by - p * ny - ks * vty * dt, bz - p * nz - ks * vtz * dt
