@@ -48,8 +48,9 @@ def test_measure_plot_io_import_nothing_above_them():
 
 
 def test_deck_imports_no_experiments_or_cli():
+    # (the generators are a layer over the model, as the measurements are: GENERATE and COMPACT call them)
     assert _outside("balldem.deck", ["balldem.deck", "balldem.measure", "balldem.plot", "balldem.io",
-                                     "balldem.model", "balldem.kernels"]) == []
+                                     "balldem.model", "balldem.kernels", "balldem.generate"]) == []
 
 
 def test_theory_stands_alone():

@@ -74,7 +74,7 @@ def wrap_into_cell(n, D, h):
 @njit(cache=True)
 def cell_bins(h, cell_size):
     """Bins of the fractional grid along s₁ and s₂: the distance between the lines of
-    constant s₁ is det h / |a₂| (likewise for s₂), divided into bins at least
+    constant s₁ is det h / ‖a₂‖ (likewise for s₂), divided into bins at least
     ``cell_size`` wide."""
     det = abs(h[0, 0] * h[1, 1] - h[0, 1] * h[1, 0])
     len1 = np.sqrt(h[0, 0] ** 2 + h[1, 0] ** 2)

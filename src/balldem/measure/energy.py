@@ -4,11 +4,11 @@ Since :func:`start_energy_tracking`, with E_k kinetic energy (half-step
 velocities), E_s strain energy stored in the contact springs (Σ F_n²/2k_n + F_s²/2k_s,
 plus Σ M_r²/2k_r of the rolling springs when rolling resistance is on):
 
-    work in  = wall work + applied-force work (incl. stress boundaries) + gravity work
-               + cell work (a periodic cell: −A σ:L Δt per step, :mod:`balldem.kernels.cell2d`)
+    work in  = wall work + applied-force work (incl. stress boundaries) + gravity work + cell work
     work out = ΔE_k + ΔE_s + friction + contact damping + global damping + rolling dissipation
 
-Friction dissipation is F_max × slip per sliding step, rolling dissipation likewise
+The cell work is that of a periodic cell on the discs, −A σ:L Δt per step
+(:mod:`balldem.kernels.cell2d`).  Friction dissipation is F_max × slip per sliding step, rolling dissipation likewise
 M_max × plastic rolling rotation (docs/engine.md, "Rolling resistance"); damping
 dissipation the dashpot power integrated over time.  With central differences the balance closes
 to O(Δt); ``residual`` = work in − work out, and ``relative_residual`` divides it

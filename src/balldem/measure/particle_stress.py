@@ -162,8 +162,8 @@ def particle_stress_from_arrays(x, y, radius, pairs, fn, fs=None, *, contact_poi
     branch : (C, 2) array, optional
         The branch vectors l from the first disc's centre to the second's (in a
         periodic cell to the image of the second that touches the first,
-        ``model.contacts["lx"], ["ly"]``); default x₂ − x₁.  When given, n = l/|l|,
-        the default contact point is x₁ + (r₁ − u/2) n with u = r₁ + r₂ − |l|, and
+        ``model.contacts["lx"], ["ly"]``); default x₂ − x₁.  When given, n = l/‖l‖,
+        the default contact point is x₁ + (r₁ − u/2) n with u = r₁ + r₂ − ‖l‖, and
         the second disc's lever is the first's minus l (module docstring).
     cell : (2, 2) array, optional
         The cell matrix h of a periodic cell: the first disc's lever (contact point
