@@ -73,3 +73,14 @@ def test_a_periodic_box_too_small_for_the_neighbour_search_is_refused():
     m.create_spheres([0.7], [5], [5], 1)
     with pytest.raises(InputError, match=r"lx \(periodic\) must exceed twice the reach"):
         m.cycle(1)
+
+
+def test_picture_of_a_section_with_its_force_network(tmp_path):
+    from balldem.spheres.picture import sphere_picture
+
+    m = gas(n=100, box=6.0, seed=2)
+    m.cycle(100)
+    p = sphere_picture(m, tmp_path / "p.png", view="z", colour="speed", section=(1.0, 5.0))
+    assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with pytest.raises(InputError, match="view must be 'x', 'y' or 'z'"):
+        sphere_picture(m, tmp_path / "q.png", view="w")
