@@ -49,6 +49,8 @@ class WorkKernel(NamedTuple):
     F: np.ndarray  # (chunks, 6, capacity) per-chunk force and moment buffers
     energy: np.ndarray  # (chunks, NENERGY)
     info: np.ndarray  # (2,) status details
+    S: np.ndarray  # (chunks, 5, longest row) per-chunk scratch of the pair kernel's first pass
+    SK: np.ndarray  # (chunks, longest row) its pair indices
 
 
 def spatial_permutation(D, n):
@@ -73,6 +75,8 @@ class Stepper:
         self.tables = None
         self.wall_types = np.zeros(0, np.int32)
         self.chunks = None
+        self._S = None  # the pair kernel's scratch (:meth:`scratch`)
+        self._SK = None
 
     def rebuild(self):
         m = self.m
@@ -114,6 +118,17 @@ class Stepper:
             self.chunks = balanced_chunks(c.start, self.m.threads)
         return PairKernel(c.start, c.pj, c.img, c.P, self.chunks, self.m.shift)
 
+    def scratch(self):
+        """The pair kernel's scratch, sized to the longest row of the list (allocated
+        when the list grows, not per cycle)."""
+        c = self.m.contacts_state
+        longest = int(np.diff(c.start).max()) if c.start.shape[0] > 1 else 0
+        shape = (self.m.threads, 5, max(longest, 1))
+        if self._S is None or self._S.shape[0] != shape[0] or self._S.shape[2] < shape[2]:
+            self._S = np.zeros(shape)
+            self._SK = np.zeros((shape[0], shape[2]), np.int64)
+        return self._S, self._SK
+
     def run(self, ncycles, dt):
         m = self.m
         s, c = m.state, m.contacts_state
@@ -121,11 +136,11 @@ class Stepper:
         lo, hi = m.bounds
         motion = MotionKernel(dt, m.damping.alpha, m.damping.beta, m.local_damping, gx, gy, gz, m.skin_length(),
                               m.overlap_limit, m.track_energy, lo, hi)
-        work = WorkKernel(self.F, m.energy_accumulators, m._info)
         done = 0
         while done < ncycles:
             if c.stale:
                 self.rebuild()
+            work = WorkKernel(self.F, m.energy_accumulators, m._info, *self.scratch())
             walls = WallKernel(m.walls_table.data, self.wall_types, c.wall_sphere, c.wall_index, c.wall_P)
             ran, status = run_cycles(ncycles - done, s.kernel(), self.pairs(), walls, self.tables, motion, work)
             done += ran
