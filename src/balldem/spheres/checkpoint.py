@@ -19,7 +19,6 @@ import numpy as np
 from balldem.atomic import atomic_write_bytes
 from balldem.errors import RestartError
 from balldem.model.damping import RayleighDamping
-from balldem.model.materials import DiscType
 
 FORMAT = "balldem-spheres-checkpoint"
 FORMAT_VERSION = 1
@@ -115,4 +114,3 @@ def load_checkpoint(path, cls):
         raise RestartError(f"{path}: damaged sphere restart file ({type(exc).__name__}: {exc})"[:400]) from None
 
 
-__all__ = ["save_checkpoint", "load_checkpoint", "state_dict", "from_state_dict", "DiscType"]
