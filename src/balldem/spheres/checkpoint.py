@@ -112,5 +112,3 @@ def load_checkpoint(path, cls):
         return from_state_dict(cls, arrays, header["model"])
     except (KeyError, TypeError, ValueError) as exc:
         raise RestartError(f"{path}: damaged sphere restart file ({type(exc).__name__}: {exc})"[:400]) from None
-
-
