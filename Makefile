@@ -25,11 +25,12 @@ test: $(STAMP)  ## the default test suite (what CI runs)
 test-slow: $(STAMP)  ## the long physics runs, marked slow
 	$(BIN)/python -m pytest -q -m slow
 
-bench: $(STAMP)  ## benchmarks: the engine (disc-steps/s), a moving scene, the periodic cell; tables and JSON in out/
+bench: $(STAMP)  ## benchmarks: the engine (disc-steps/s), a moving scene, the periodic cell, spheres; tables and JSON in out/
 	mkdir -p out
 	$(BIN)/python benchmarks/bench_engine.py --json out/bench.json
 	$(BIN)/python benchmarks/bench_dynamic.py --json out/bench_dynamic.json
 	$(BIN)/python benchmarks/bench_periodic.py --json out/bench_periodic.json
+	$(BIN)/python benchmarks/bench_spheres.py --json out/bench_spheres.json
 
 docs: $(STAMP)  ## the API reference (from the docstrings) and the guides as HTML, in out/docs; warnings are errors
 	$(BIN)/sphinx-build $(SPHINXOPTS) -q -b html -c docs/api docs out/docs

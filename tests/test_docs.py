@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ["model", "kernels", "measure", "deck", "io", "plot", "experiments", "theory", "cli"]
+PACKAGES = ["model", "kernels", "measure", "deck", "io", "plot", "experiments", "theory", "cli", "spheres"]
 
 # (where: the object whose docstring it is, or the file; the message) of each warning
 # still to be fixed in a module under reshaping.  Nothing else may warn.

@@ -31,9 +31,9 @@ Per contact, with unit normal n from body i to body j (from the wall to the sphe
   approximations of n_old × n below is then removed, so F_s stays exactly in the
   contact plane.  n_old, the normal of the previous step, is not
   stored: central differences moved the centres by exactly v Δt, so d_old = d − Δv Δt
-  and n_old × n = (d_old × d)/(|d_old||d|) ≈ Δt (d × Δv)/d² (the sine of the angle times
-  the axis, with d² for |d_old||d|: the difference is of second order in the step);
-* Coulomb limit |F_s| ≤ μ F_n + c (cohesion c) on the elastic normal force: beyond
+  and n_old × n = (d_old × d)/(‖d_old‖ ‖d‖) ≈ Δt (d × Δv)/d² (the sine of the angle times
+  the axis, with d² for ‖d_old‖ ‖d‖: the difference is of second order in the step);
+* Coulomb limit ‖F_s‖ ≤ μ F_n + c (cohesion c) on the elastic normal force: beyond
   it F_s is scaled back onto the limit; the shear dashpot −β k_s v_t is not applied
   while sliding (thesis 8.1.1);
 * k_n, k_s are the two bodies' stiffnesses in series and μ, c the smaller of the two
@@ -59,7 +59,7 @@ assert NPAIR == 4
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath={"nsz", "contract"})
 def rotate(fx, fy, fz, ax, ay, az):
-    """(fx, fy, fz) turned by the rotation vector a (angle φ = |a| about a/φ): Rodrigues'
+    """(fx, fy, fz) turned by the rotation vector a (angle φ = ‖a‖ about a/φ): Rodrigues'
     formula F' = F + (sin φ/φ) a × F + ((1 − cos φ)/φ²) a × (a × F), the two factors by
     their series to φ² (1 − φ²/6 and 1/2 − φ²/24: a rotation to O(φ⁵), so the size of F is
     kept to O(φ⁶) a step).  Its linearisation F + a × F = F − F × a is Yade's form."""
@@ -90,9 +90,9 @@ def shear_update(fx, fy, fz, rx, ry, rz, tw, nx, ny, nz, vtx, vty, vtz, ks, dt):
 
 @njit(cache=True, inline="always", error_model="numpy", fastmath={"nsz", "contract"})
 def coulomb(fx, fy, fz, fmax, ks, vtx, vty, vtz, beta, track_energy):
-    """The Coulomb limit |F_s| ≤ fmax on the shear force: returns the stored shear force,
+    """The Coulomb limit ‖F_s‖ ≤ fmax on the shear force: returns the stored shear force,
     the total one (with the dashpot −β k_s v_t unless sliding) and the friction
-    dissipation fmax (|F_trial| − fmax)/k_s of the step (as :func:`balldem.kernels.contact2d.contact_law`)."""
+    dissipation fmax (‖F_trial‖ − fmax)/k_s of the step (as :func:`balldem.kernels.contact2d.contact_law`)."""
     f2 = fx * fx + fy * fy + fz * fz
     if f2 > fmax * fmax:
         f = np.sqrt(f2)

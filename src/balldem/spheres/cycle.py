@@ -12,7 +12,7 @@ One cycle, at time t with positions x(t) and velocities v(t − Δt/2):
    v(t+Δt/2) = [v(t−Δt/2)(1 − αΔt/2) + (F/m + g)Δt] / (1 + αΔt/2), x(t+Δt) = x(t) + v(t+Δt/2)Δt,
    the same for the spin with the moment of inertia (a sphere's is isotropic, so
    Euler's equations reduce to ω̇ = M/I); optionally the local non-viscous damping of
-   PFC/YADE, F ← F − α_l |F| sign(v) per component (Cundall 1987);
+   PFC/YADE, F ← F − α_l abs(F) sign(v) per component (Cundall 1987);
 3. walls translate with their velocities;
 4. the neighbour list is declared stale when a sphere has moved more than half the
    skin since the last build, or a sphere plus a wall more than the skin; a sphere
@@ -35,7 +35,7 @@ from balldem.spheres.layout import (
 
 @njit(cache=True, inline="always")
 def _damped(f, v, local):
-    """Local damping of one force component (Cundall 1987): f − α_l |f| sign(v)."""
+    """Local damping of one force component (Cundall 1987): f − α_l abs(f) sign(v)."""
     return f - local * abs(f) * np.sign(v)
 
 

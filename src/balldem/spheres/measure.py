@@ -52,7 +52,7 @@ def kinetic_energy(model):
 
 
 def strain_energy(model):
-    """Σ ½ F_n²/k_n + ½ |F_s|²/k_s over the contacts (the springs' energy)."""
+    """Σ ½ F_n²/k_n + ½ ‖F_s‖²/k_s over the contacts (the springs' energy)."""
     KN, KS, _, _ = model.types.pair_tables()
     t = {int(k): v for k, v in zip(model.types.number_of_index(), range(len(model.types.number_of_index())))}
     sp = model.spheres

@@ -328,7 +328,7 @@ class Model:
 
     def set_local_damping(self, coefficient):
         """Local non-viscous damping (Cundall 1987): each force and moment component is
-        reduced by coefficient·|F| against the velocity."""
+        reduced by coefficient·abs(F) against the velocity."""
         c = real("coefficient", coefficient, nonnegative=True)
         if c >= 1.0:
             raise InputError(argument="coefficient", reason=f"(local damping) must be below 1, got {c}")
