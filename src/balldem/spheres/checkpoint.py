@@ -21,7 +21,8 @@ from balldem.errors import RestartError
 from balldem.model.damping import RayleighDamping
 
 FORMAT = "balldem-spheres-checkpoint"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: the periodic cell and the cell-work account (version 1 is read: a cell at rest)
+READABLE_VERSIONS = (1, 2)
 
 
 def state_dict(m):
@@ -33,6 +34,7 @@ def state_dict(m):
         arrays[name] = getattr(s, name)[:n].copy()
     for name in c.ARRAYS:
         arrays["c_" + name] = getattr(c, name).copy()
+    arrays.update(m.cell.state_arrays())
     numbers = sorted(m.types._index, key=m.types._index.get)
     meta = {
         "box": [m.lx, m.ly, m.lz], "periodic": list(m.periodic), "threads": m.threads, "skin": m.skin,
@@ -41,7 +43,7 @@ def state_dict(m):
         "cycles": m.cycles, "time_base": m._time_base, "cycles_at_base": m._cycles_at_base, "dt_base": m._dt_base,
         "track_energy": m.track_energy, "types": [[k, asdict(m.types.types[k])] for k in numbers],
         "wall_names": list(w.names), "wall_types": list(w.type_numbers), "stale": c.stale, "rebuilds": c.rebuilds,
-        "sorted": s.sorted, "n": n,
+        "sorted": s.sorted, "n": n, "cell": m.cell.state_meta(),
     }
     return arrays, meta
 
@@ -77,7 +79,13 @@ def from_state_dict(cls, arrays, meta):
     c.stale, c.rebuilds = meta["stale"], meta["rebuilds"]
     w.data = np.ascontiguousarray(arrays["walls"])
     w.names, w.type_numbers = list(meta["wall_names"]), list(meta["wall_types"])
-    m._energy = arrays["energy"].copy()
+    energy = np.zeros((arrays["energy"].shape[0], m._energy.shape[1]))
+    energy[:, :arrays["energy"].shape[1]] = arrays["energy"]  # version 1 had no cell-work account
+    m._energy = energy
+    if "cell" in meta:
+        from balldem.spheres.cell import SphereCell
+
+        m.cell = SphereCell.from_state(arrays, meta["cell"])
     return m
 
 
@@ -105,7 +113,7 @@ def load_checkpoint(path, cls):
                            f"{exc})"[:400]) from None
     if not isinstance(header, dict) or header.get("format") != FORMAT:
         raise RestartError(f"{path}: not a balldem sphere restart file")
-    if header.get("format_version") != FORMAT_VERSION:
+    if header.get("format_version") not in READABLE_VERSIONS:
         raise RestartError(f"{path}: sphere restart file format version {header.get('format_version')!r} cannot "
                            f"be read by this balldem, which reads version {FORMAT_VERSION}")
     try:

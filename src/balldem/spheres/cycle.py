@@ -13,6 +13,9 @@ One cycle, at time t with positions x(t) and velocities v(t − Δt/2):
    the same for the spin with the moment of inertia (a sphere's is isotropic, so
    Euler's equations reduce to ω̇ = M/I); optionally the local non-viscous damping of
    PFC/YADE, F ← F − α_l abs(F) sign(v) per component (Cundall 1987);
+   in a deforming periodic cell, the controller between the two sets the cell's velocity
+   gradient L for the step and moves the cell (:mod:`balldem.spheres.cellkernels`), and
+   the spheres follow its mean field;
 3. walls translate with their velocities;
 4. the neighbour list is declared stale when a sphere has moved more than half the
    skin since the last build, or a sphere plus a wall more than the skin; a sphere
@@ -25,9 +28,12 @@ Python rebuilds and calls again; nothing is allocated per cycle.
 import numpy as np
 from numba import njit, prange
 
+from balldem.spheres.cellkernels import (
+    C_K0, NCOMP, STIFFNESS_EVERY, STRESS, affine_since_build, cell_control, cell_pairs_range,
+)
 from balldem.spheres.contact import sphere_pairs_range, sphere_walls
 from balldem.spheres.layout import (
-    AFX, AFY, AFZ, E_GLOBAL_DAMPING, FIX_SPIN, FIX_X, FIX_Y, FIX_Z, FX, FY, FZ, INV_INERTIA, INV_MASS, MX, MY, MZ,
+    AFX, AFY, AFZ, E_CELL_WORK, E_GLOBAL_DAMPING, FIX_SPIN, FIX_X, FIX_Y, FIX_Z, FX, FY, FZ, INV_INERTIA, INV_MASS, MX, MY, MZ,
     NEEDS_REBUILD, NOT_FINITE, OK, OUTSIDE, OVERLAP_TOO_LARGE, TOO_FAST, VX, VY, VZ, W_FX, W_FY, W_FZ, W_NX, W_NY, W_NZ, W_PX,
     W_PX_REF, W_PY, W_PY_REF, W_PZ, W_PZ_REF, W_VX, W_VY, W_VZ, WX, WY, WZ, X, X_REF, Y, Y_REF, Z, Z_REF,
 )
@@ -40,11 +46,15 @@ def _damped(f, v, local):
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
-def motion_range(i0, i1, D, fix, F, dt, c1, c2, alpha, local, gx, gy, gz, track_energy, lo, hi):
+def motion_range(i0, i1, D, fix, F, dt, c1, c2, alpha, local, gx, gy, gz, track_energy, lo, hi, moving, Lc):
     """Central-difference update of spheres i0 ≤ i < i1 from the sum of the per-chunk
     force buffers ``F`` (zeroed here for the next cycle).  Returns (largest squared
     displacement since the last build, or −1 − i at a non-finite value of sphere i;
-    global damping work; first sphere whose centre left the box lo..hi, or −1)."""
+    global damping work; first sphere whose centre left the box lo..hi, or −1).
+    In a deforming periodic cell (``moving``) the velocities are fluctuations and the
+    spheres also follow the cell's mean field, x ← x + (u + L·x)Δt, their reference
+    positions with them (so that the rebuild test sees the fluctuations alone;
+    :mod:`balldem.spheres.cellkernels`)."""
     nt = F.shape[0]
     dmax = 0.0
     e_glob = 0.0
@@ -118,6 +128,19 @@ def motion_range(i0, i1, D, fix, F, dt, c1, c2, alpha, local, gx, gy, gz, track_
         x = D[X, i] + nvx * dt
         y = D[Y, i] + nvy * dt
         z = D[Z, i] + nvz * dt
+        if moving:
+            xo = D[X, i]
+            yo = D[Y, i]
+            zo = D[Z, i]
+            x += (Lc[0, 0] * xo + Lc[0, 1] * yo + Lc[0, 2] * zo) * dt
+            y += (Lc[1, 0] * xo + Lc[1, 1] * yo + Lc[1, 2] * zo) * dt
+            z += (Lc[2, 0] * xo + Lc[2, 1] * yo + Lc[2, 2] * zo) * dt
+            xr = D[X_REF, i]
+            yr = D[Y_REF, i]
+            zr = D[Z_REF, i]
+            D[X_REF, i] = xr + (Lc[0, 0] * xr + Lc[0, 1] * yr + Lc[0, 2] * zr) * dt
+            D[Y_REF, i] = yr + (Lc[1, 0] * xr + Lc[1, 1] * yr + Lc[1, 2] * zr) * dt
+            D[Z_REF, i] = zr + (Lc[2, 0] * xr + Lc[2, 1] * yr + Lc[2, 2] * zr) * dt
         D[X, i] = x
         D[Y, i] = y
         D[Z, i] = z
@@ -133,7 +156,7 @@ def motion_range(i0, i1, D, fix, F, dt, c1, c2, alpha, local, gx, gy, gz, track_
         ddz = z - D[Z_REF, i]
         dmax = max(dmax, ddx * ddx + ddy * ddy + ddz * ddz)
         if track_energy and im > 0.0:
-            # global damping: power α m v² at mid-step (the α-terms of the update)
+            # global damping: power α m v² at mid-step (the α-terms of the update), and the local damping's
             hx = 0.5 * (vx + nvx)
             hy = 0.5 * (vy + nvy)
             hz = 0.5 * (vz + nvz)
@@ -141,19 +164,32 @@ def motion_range(i0, i1, D, fix, F, dt, c1, c2, alpha, local, gx, gy, gz, track_
             qy = 0.5 * (wy + nwy)
             qz = 0.5 * (wz + nwz)
             e_glob += alpha * ((hx * hx + hy * hy + hz * hz) / im + (qx * qx + qy * qy + qz * qz) / ii) * dt
+            if local > 0.0:
+                # local damping: α_l abs(F) against the motion, at mid-step (the undamped force, gravity included)
+                e_glob += local * (abs((D[FX, i] + gx / im) * hx) + abs((D[FY, i] + gy / im) * hy)
+                                   + abs((D[FZ, i] + gz / im) * hz) + abs(D[MX, i] * qx) + abs(D[MY, i] * qy)
+                                   + abs(D[MZ, i] * qz)) * dt
     return dmax, e_glob, outside
 
 
 @njit(cache=True, parallel=True, boundscheck=False, error_model="numpy")
-def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work):
+def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work, cell):
     """Run up to ``ncycles`` cycles; returns (cycles done, status).
 
     Bundles (NamedTuples of :mod:`balldem.spheres.stepper`): ``spheres`` (D, type
     index, fixity, n), ``pairs`` (the CSR list, image codes, per-pair record, chunks,
     the image shift table), ``walls`` (wall data, type indices, the wall candidates
     and their records), ``materials`` (the pair tables), ``motion`` (Δt, damping,
-    gravity, skin, limits), ``work`` (per-chunk force buffers, energy, info).
+    gravity, skin, limits), ``work`` (per-chunk force buffers, energy, info), ``cell``
+    (the periodic cell and its mixed controller, :class:`balldem.spheres.cell.CellKernel`;
+    inactive unless the model is periodic in all three directions).
     ``work.info[0]`` receives the offending sphere or pair of an instability.
+
+    The cell at rest (no component held or moving) runs the fixed box's pair kernel
+    with the image table h·k; a moving cell runs :func:`balldem.spheres.cellkernels.cell_pairs_range`
+    (L·d in the relative velocity, the stress and stiffness sums), then the controller
+    after the contact pass and before the motion, as the 2-D cycle
+    (:func:`balldem.kernels.cycle2d.run_cycles`).
     """
     n = spheres.n
     D = spheres.D
@@ -174,25 +210,60 @@ def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work):
     outside = np.zeros(nt, np.int64)
     dmax = np.zeros(nt)
     eg = np.zeros(nt)
+    # what the contact pass sums for the cell: 0 nothing (at rest), 1 its stress (for the
+    # cell's work when it moves), 2 also the stiffnesses (a held stress needs them)
+    cell_sums = 0
+    if cell.active:
+        for c in range(NCOMP):
+            if cell.mode[c] == STRESS:
+                cell_sums = 2
+            elif cell.target[c] != 0.0 and cell_sums == 0:
+                cell_sums = 1
+        if cell_sums == 0:
+            for a in range(3):
+                for b in range(3):
+                    cell.vel[a, b] = 0.0
+    moving = cell_sums > 0
     for cyc in range(ncycles):
+        new_k = False
+        if cell_sums == 2:
+            new_k = (cell.step0 + cyc) % STIFFNESS_EVERY == 0
+            if not new_k:
+                kz = True
+                for c in range(NCOMP):
+                    if cell.status[C_K0 + c] != 0.0:
+                        kz = False
+                new_k = kz
+        level = cell_sums if new_k else min(cell_sums, 1)
         for w in range(nwall):
             WL[W_FX, w] = 0.0
             WL[W_FY, w] = 0.0
             WL[W_FZ, w] = 0.0
         # 1. contact forces: pairs in parallel chunks, then the walls
         for t in prange(nt):
-            sphere_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.img,
-                               pairs.P, pairs.shift, KN, KS, MU, COH, dt, motion.beta, F[t], energy[t], track,
-                               motion.overlap_limit, bad[t:t + 1], work.S[t], work.SK[t])
+            if moving:
+                cell_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.img,
+                                 pairs.P, pairs.shift, KN, KS, MU, COH, dt, motion.beta, F[t], energy[t], track,
+                                 motion.overlap_limit, bad[t:t + 1], work.S[t], work.SK[t], cell.vel, cell.sums[t],
+                                 level)
+            else:
+                sphere_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj,
+                                   pairs.img, pairs.P, pairs.shift, KN, KS, MU, COH, dt, motion.beta, F[t],
+                                   energy[t], track, motion.overlap_limit, bad[t:t + 1], work.S[t], work.SK[t])
         if walls.sphere.shape[0] > 0:
             sphere_walls(D, dtype, walls.type_index, WL, walls.sphere, walls.wall, walls.P, KN, KS, MU, COH, dt,
                          motion.beta, F[0], energy[0], track, motion.overlap_limit, bad[0:1])
+        # the periodic cell's controller: L of the coming step from this cycle's stress
+        if moving:
+            wcell = cell_control(cell, nt, dt, new_k)
+            if track:
+                energy[0, E_CELL_WORK] += wcell
         # 2. motion
         for t in prange(nt):
             i0 = (t * n) // nt
             i1 = ((t + 1) * n) // nt
             r = motion_range(i0, i1, D, spheres.fix, F, dt, c1, c2, motion.alpha, motion.local_damping,
-                             motion.gx, motion.gy, motion.gz, track, motion.lo, motion.hi)
+                             motion.gx, motion.gy, motion.gz, track, motion.lo, motion.hi, moving, cell.vel)
             dmax[t] = r[0]
             eg[t] = r[1]
             outside[t] = r[2]
@@ -227,5 +298,7 @@ def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work):
                 info[0] = outside[t]
                 return cyc + 1, OUTSIDE
         if 2.0 * dm > motion.skin or dm + wmax > motion.skin:
+            return cyc + 1, NEEDS_REBUILD
+        if cell.active and 2.0 * dm + affine_since_build(cell) > motion.skin:
             return cyc + 1, NEEDS_REBUILD
     return ncycles, OK

@@ -33,12 +33,14 @@ NWALL_FIELDS = 15
 P_FSX, P_FSY, P_FSZ, P_FN = range(4)
 NPAIR = 4
 
-# energy accumulators (per thread)
-E_FRICTION, E_CONTACT_DAMPING, E_GLOBAL_DAMPING, E_WALL_WORK = range(4)
-NENERGY = 4
+# energy accumulators (per thread); E_CELL_WORK: the work −V σ:L Δt the deforming periodic
+# cell does on the spheres (:mod:`balldem.spheres.cellkernels`)
+E_FRICTION, E_CONTACT_DAMPING, E_GLOBAL_DAMPING, E_WALL_WORK, E_CELL_WORK = range(5)
+NENERGY = 5
 
 # image codes of a pair in a periodic box: code = 9(sx+1) + 3(sy+1) + (sz+1), the
-# higher slot's image shifted by (sx lx, sy ly, sz lz); 13 is no shift
+# higher slot's image shifted by (sx lx, sy ly, sz lz) in a box periodic in some directions,
+# by h·(sx, sy, sz) in the periodic cell (cell matrix h); 13 is no shift
 NO_SHIFT = 13
 
 # status codes of the cycle driver (the values of the 2-D engine's)

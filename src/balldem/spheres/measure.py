@@ -8,7 +8,12 @@
   −(x_c − x_p) ⊗ f_c (contact point x_c, sphere centre x_p, f_c the force on the
   sphere), which is the pair term split between the two bodies.
 * :func:`kinetic_energy`, :func:`strain_energy`, :func:`linear_momentum`,
-  :func:`angular_momentum` (about the origin, spin included).
+  :func:`angular_momentum` (about the origin, spin included);
+* :func:`start_energy_tracking`, :func:`energy_balance`: the work done on the spheres
+  (by the walls and by the deforming periodic cell, −V σ:L Δt a step) against the
+  stored energy and the dissipation (friction, contact dashpots, global and local
+  damping), as :func:`balldem.measure.energy.energy_balance` for discs.  In the periodic
+  cell the kinetic energy is that of the velocity fluctuations.
 """
 
 from __future__ import annotations
@@ -19,7 +24,8 @@ from balldem.errors import InputError
 
 
 def stress_tensor(model, volume=None, walls=True):
-    """(3, 3) σ = (1/V) Σ_c l ⊗ f; ``volume`` defaults to the box's lx·ly·lz."""
+    """(3, 3) σ = (1/V) Σ_c l ⊗ f; ``volume`` defaults to the model's (the box's lx·ly·lz,
+    the periodic cell's det h)."""
     V = model.volume if volume is None else float(volume)
     if not V > 0:
         raise InputError(argument="volume", reason=f"must be positive, got {volume!r}")
@@ -86,3 +92,38 @@ def angular_momentum(model):
     w = np.stack([s["wx"], s["wy"], s["wz"]], axis=1)
     inertia = 0.4 * s["mass"] * s["radius"] ** 2
     return (s["mass"][:, None] * np.cross(x, v)).sum(axis=0) + (inertia[:, None] * w).sum(axis=0)
+
+
+def start_energy_tracking(model):
+    """Zero the model's energy accumulators, switch tracking on and record the stored
+    energy (kinetic + strain) as the baseline of :func:`energy_balance`."""
+    model.prepare()
+    model.energy_accumulators[:] = 0.0
+    model.track_energy = True
+    model.energy_baseline = kinetic_energy(model) + strain_energy(model)
+
+
+def energy_balance(model):
+    """The terms of the balance since :func:`start_energy_tracking` (a dict): work in
+    (``wall_work`` + ``cell_work``) against the change of the stored energy plus the
+    dissipation (``friction``, ``contact_damping``, ``global_damping``: Rayleigh and
+    local); ``residual`` = in − out, ``relative_residual`` over the largest term."""
+    from balldem.spheres import layout as L
+
+    if not model.track_energy or not hasattr(model, "energy_baseline"):
+        raise InputError("energy tracking is off: call start_energy_tracking(model) first")
+    acc = model.energy_accumulators.sum(axis=0)
+    kinetic = kinetic_energy(model)
+    strain = strain_energy(model)
+    out = {"kinetic": kinetic, "strain": strain, "friction": float(acc[L.E_FRICTION]),
+           "contact_damping": float(acc[L.E_CONTACT_DAMPING]), "global_damping": float(acc[L.E_GLOBAL_DAMPING]),
+           "wall_work": float(acc[L.E_WALL_WORK]), "cell_work": float(acc[L.E_CELL_WORK]),
+           "initial_stored": model.energy_baseline}
+    work_in = out["wall_work"] + out["cell_work"]
+    work_out = (kinetic + strain - model.energy_baseline + out["friction"] + out["contact_damping"]
+                + out["global_damping"])
+    out["work_in"], out["work_out"], out["residual"] = work_in, work_out, work_in - work_out
+    scale = max(abs(v) for v in (work_in, kinetic, strain, out["friction"], out["contact_damping"],
+                                 out["global_damping"], model.energy_baseline, 1e-300))
+    out["relative_residual"] = out["residual"] / scale
+    return out

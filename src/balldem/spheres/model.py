@@ -19,6 +19,7 @@ from balldem.errors import InputError
 from balldem.model.damping import RayleighDamping, critical_step
 from balldem.model.validate import integer, real
 from balldem.spheres import layout as L
+from balldem.spheres.cell import SphereCell
 from balldem.spheres.materials import SphereTypeTable
 from balldem.spheres.neighbours import shift_table
 from balldem.spheres.state import ContactState, SphereArrays
@@ -71,8 +72,10 @@ class Model:
         The box: spheres are created inside it; a periodic direction wraps at its
         faces; a bounded, non-periodic one stops a run whose sphere leaves it.
     periodic : bool or (bool, bool, bool)
-        Periodic directions (a fixed orthorhombic cell, minimum image); each periodic
-        length must exceed 2 (2 r_max + skin).
+        Periodic directions (minimum image); each periodic length must exceed
+        2 (2 r_max + skin).  Periodic in all three: the model has a periodic cell
+        (:mod:`balldem.spheres.cell`), at rest the fixed box, deformed under
+        :meth:`set_cell_control`.
     threads : int, optional
         Force chunks and the most numba threads used (default 2; one thread below
         ``PARALLEL_MIN_SPHERES`` spheres).  Results are bit-identical for the same
@@ -123,7 +126,8 @@ class Model:
         self.track_energy = False
         self._energy = np.zeros((self.threads, L.NENERGY))
         self._info = np.zeros(2)
-        self.shift = shift_table(self.periodic_lengths)
+        self._shift = shift_table(self.periodic_lengths)
+        self.cell = SphereCell(self.lx, self.ly, self.lz, active=all(self.periodic))
 
     # ------------------------------------------------------------------ geometry
     @property
@@ -136,8 +140,55 @@ class Model:
         return np.array([L_ if p else 0.0 for L_, p in zip((self.lx, self.ly, self.lz), self.periodic)])
 
     @property
+    def shift(self):
+        """(27, 3) the image shifts of the codes (h·k in the periodic cell)."""
+        return self.cell.shift if self.cell.active else self._shift
+
+    @property
     def volume(self):
+        """The box's lx·ly·lz, or the periodic cell's det h."""
+        if self.cell.active:
+            return self.cell.volume
         return self.lx * self.ly * self.lz
+
+    # ------------------------------------------------------------------ the periodic cell
+    def set_cell_control(self, stress=None, strain_rate=None, gain=0.5, max_strain_rate=None, tolerance=1e-3,
+                         window=100, stress_scale=None):
+        """The mixed stress/strain-rate control of the periodic cell, component by
+        component (:meth:`balldem.spheres.cell.SphereCell.set_control`): ``stress`` and
+        ``strain_rate`` map "xx", "yy", "zz", "xy", "xz", "yz" to targets (compression
+        positive); a component in neither has strain rate 0."""
+        if self.cell.active:
+            if len(self.walls_table):
+                raise InputError(argument="walls", reason="a deforming periodic cell has no walls (the cell is the "
+                                 "boundary); make the model without them")
+            if any(self._gravity):
+                raise InputError(argument="gravity", reason="a deforming periodic cell has no gravity (nothing "
+                                 "would hold the spheres up); set it to (0, 0, 0)")
+        self.cell.set_control(stress=stress, strain_rate=strain_rate, gain=gain, max_strain_rate=max_strain_rate,
+                              tolerance=tolerance, window=window, stress_scale=stress_scale)
+
+    @property
+    def cell_reached(self):
+        """Every held component of the cell within tolerance for ``window`` cycles."""
+        return self.cell.reached
+
+    @property
+    def cell_matrix(self):
+        """(3, 3) a copy of the cell matrix h (columns the cell vectors)."""
+        return self.cell.h.copy()
+
+    def cell_strain(self):
+        """The cell's engineering strains since the reference (compression positive)."""
+        return self.cell.strain()
+
+    def reset_cell_strain(self):
+        """Make the present cell the strain reference."""
+        self.cell.reset_strain()
+
+    def _cell_moved(self):
+        c = self.cell
+        return c.active and (not c.at_rest or not np.array_equal(c.h, np.diag([self.lx, self.ly, self.lz])))
 
     @property
     def bounds(self):
@@ -155,6 +206,14 @@ class Model:
         if not lengths.any():
             return
         reach = 2.0 * float(self.state.row(L.RADIUS).max()) + self.skin_length()
+        if self.cell.active:
+            # the cell: the widths between opposite faces (the box's lengths while it is a box)
+            for name, width in zip("xyz", self.cell.widths()):
+                if not width > 2.0 * reach:
+                    raise InputError(argument=f"l{name}", reason=f"(periodic) must exceed twice the reach 2 r_max + "
+                                     f"skin = {reach:.6g} of the neighbour search, got a cell width of {width:.6g} "
+                                     f"between the faces of cell vector {'xyz'.index(name) + 1}")
+            return
         for name, length in zip("xyz", lengths):
             if length > 0.0 and not length > 2.0 * reach:
                 raise InputError(argument=f"l{name}", reason=f"(periodic) must exceed twice the reach 2 r_max + "
@@ -202,7 +261,15 @@ class Model:
             raise InputError(f"x, y and z must be equal-length sequences, got shapes {x.shape}, {y.shape}, "
                              f"{z.shape}")
         r = self.types.require(type, "radius", what="sphere").radius
-        for name, a, length in (("x", x, self.lx), ("y", y, self.ly), ("z", z, self.lz)):
+        if self._cell_moved():
+            sf = np.linalg.solve(self.cell.h, np.vstack([x, y, z]))
+            bad = ~np.isfinite(sf).all(axis=0) | (sf < 0).any(axis=0) | (sf > 1).any(axis=0)
+            if bad.any():
+                k = int(np.argmax(bad))
+                raise InputError(argument="x", reason=f"of sphere {k} (of those given) must lie in the periodic cell "
+                                 f"(fractional coordinates in [0, 1]), got ({x[k]!r}, {y[k]!r}, {z[k]!r})")
+        for name, a, length in (() if self._cell_moved() else
+                                (("x", x, self.lx), ("y", y, self.ly), ("z", z, self.lz))):
             bad = ~np.isfinite(a) | (a < 0) | (a > length)
             if bad.any():
                 k = int(np.argmax(bad))
@@ -257,6 +324,8 @@ class Model:
         """A plane wall through ``point`` with unit ``normal`` towards the spheres,
         translating with ``velocity``, its contacts using ``type``'s stiffnesses and
         friction (:mod:`balldem.spheres.walls`).  Returns its index."""
+        if self._cell_moved():
+            raise InputError(argument="name", reason=f"(wall {name!r}): a deforming periodic cell has no walls")
         k = self.walls_table.define(name, point, normal, velocity, type)
         self.contacts_state.stale = True
         return k
@@ -289,7 +358,10 @@ class Model:
         except (TypeError, ValueError):
             raise InputError(argument="gravity", reason=f"must be three numbers (gx, gy, gz), got {value!r}") \
                 from None
-        self._gravity = (real("gx", gx), real("gy", gy), real("gz", gz))
+        g = (real("gx", gx), real("gy", gy), real("gz", gz))
+        if any(g) and self._cell_moved():
+            raise InputError(argument="gravity", reason="a deforming periodic cell has no gravity")
+        self._gravity = g
 
     def set_gravity(self, gx=None, gy=None, gz=None):
         g = self._gravity
@@ -362,7 +434,7 @@ class Model:
 
     @property
     def energy_accumulators(self):
-        """(threads, NENERGY) friction, contact damping, global damping, wall work."""
+        """(threads, NENERGY) friction, contact damping, global damping, wall work, cell work."""
         if self._energy.shape[0] != self.threads:
             self._energy = np.zeros((self.threads, L.NENERGY))
         return self._energy

@@ -152,6 +152,18 @@ class ContactState:
         self.stale = False
         self.rebuilds += 1
 
+    def rebuild_cell(self, n, D, walls, skin, h):
+        """The rebuild in the periodic cell of matrix ``h`` (:func:`balldem.spheres.cellkernels.build_cell_pairs`)."""
+        from balldem.spheres.cellkernels import build_cell_pairs
+
+        old = (self.start, self.pj, self.P) if self.start.shape[0] == n + 1 else \
+            (np.zeros(1, np.int64), np.zeros(0, np.int32), np.zeros((L.NPAIR, 0)))
+        self.start, self.pj, self.img, self.P = build_cell_pairs(n, D, h, skin, *old)
+        self.wall_sphere, self.wall_index, self.wall_P = build_wall_pairs(
+            n, D, walls, skin, self.wall_sphere, self.wall_index, self.wall_P)
+        self.stale = False
+        self.rebuilds += 1
+
     def permute(self, perm):
         """Renumber the lists for a re-sorting of the spheres (``perm``: new slot → old)."""
         if self.start.shape[0] == perm.shape[0] + 1:

@@ -2,7 +2,8 @@
 
     neighbour update → [compiled: contact forces → motion → wall motion] → next call
 
-The bracket is one compiled call (:func:`balldem.spheres.cycle.run_cycles`) that runs
+(in a deforming periodic cell the controller sits between the contact forces and the
+motion, :mod:`balldem.spheres.cellkernels`).  The bracket is one compiled call (:func:`balldem.spheres.cycle.run_cycles`) that runs
 many cycles and returns when the neighbour list must be rebuilt or the run went
 unstable; this module prepares the bundles, rebuilds the lists (re-sorting the spheres
 spatially now and then), and turns the kernel's status into errors that name the cycle
@@ -87,7 +88,11 @@ class Stepper:
                 s.permute(perm)
                 c.permute(perm)
             s.sorted = True
-        c.rebuild(s.n, s.D, m.walls_table.data, m.skin_length(), m.periodic_lengths)
+        if m.cell.active:
+            c.rebuild_cell(s.n, s.D, m.walls_table.data, m.skin_length(), m.cell.h)
+            m.cell.built(2.0 * float(s.D[L.RADIUS, :s.n].max()) + m.skin_length())
+        else:
+            c.rebuild(s.n, s.D, m.walls_table.data, m.skin_length(), m.periodic_lengths)
         self.chunks = None
 
     def prepare(self):
@@ -137,12 +142,15 @@ class Stepper:
         motion = MotionKernel(dt, m.damping.alpha, m.damping.beta, m.local_damping, gx, gy, gz, m.skin_length(),
                               m.overlap_limit, m.track_energy, lo, hi)
         done = 0
+        rmin = float(s.D[L.RADIUS, :s.n].min())
         while done < ncycles:
             if c.stale:
                 self.rebuild()
             work = WorkKernel(self.F, m.energy_accumulators, m._info, *self.scratch())
             walls = WallKernel(m.walls_table.data, self.wall_types, c.wall_sphere, c.wall_index, c.wall_P)
-            ran, status = run_cycles(ncycles - done, s.kernel(), self.pairs(), walls, self.tables, motion, work)
+            cell = m.cell.kernel(m.threads, dt, rmin, m.cycles)
+            ran, status = run_cycles(ncycles - done, s.kernel(), self.pairs(), walls, self.tables, motion, work,
+                                     cell)
             done += ran
             m.cycles += ran
             if status == L.NEEDS_REBUILD:

@@ -1,0 +1,264 @@
+"""The deforming periodic cell of a sphere model and its mixed stress/strain-rate
+controller (issue 13, point 1): the 3-D sibling of :mod:`balldem.model.cell`, the same
+design with a 3 × 3 cell matrix (the formulation: :mod:`balldem.spheres.cellkernels`;
+docs/spheres.md, "The periodic cell").
+
+A model periodic in all three directions (``Model(lx, ly, lz, periodic=True)``) has a
+cell: the parallelepiped of the columns of the cell matrix h, first the box
+``lx`` × ``ly`` × ``lz`` at the origin.  At rest (the default) it is the fixed periodic
+box; under a control it deforms.
+
+**Control, component by component** (as YADE's PeriTriaxController/Peri3dController):
+each of xx, yy, zz, xy, xz, yz either has its strain rate prescribed or holds a stress.
+
+* strain rates are **compression positive** (ε̇ = −L, tensorial for the shears; L is
+  kept symmetric, so the cell does not spin); the default of every component is a
+  strain rate of 0;
+* stresses are the Love–Weber average over the cell volume det h, compression
+  positive (thesis eq. 4.13; :func:`balldem.spheres.measure.stress_tensor`); the
+  shears are the symmetric part;
+* a held component moves at L_c = g·(σ_c − σ*_c)/(K_c Δt), abs(L_c) at most the cap,
+  K_c the affine stiffness of the contacts for that component
+  (:func:`balldem.spheres.cellkernels.cell_control`); the gain g (``gain``, default
+  0.5) is below 1;
+* the cap (``max_strain_rate``, 1/time): by default the rate at which opposite faces
+  approach by :data:`CAP_PER_STEP` of the smallest radius per step over the longest
+  cell vector, or :data:`RATE_CAP_FACTOR` times the largest prescribed strain rate if
+  that is more (a held face must follow the dilatancy of a prescribed one);
+* **reached**: every held component within ``tolerance`` × the largest target
+  magnitude (or × ``stress_scale`` when given) for ``window`` consecutive cycles
+  (defaults 10⁻³ and 100).
+
+Strains are measured from a reference cell h₀ (the first cell, or the cell when
+:meth:`SphereCell.reset_strain` was last called): F = h·h₀⁻¹, engineering strains
+ε_aa = 1 − F_aa (compression positive), ε_ab = −(F_ab + F_ba)/2, volumetric 1 − det F.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from typing import NamedTuple
+
+import numpy as np
+
+from balldem.errors import InputError
+from balldem.spheres.cellkernels import (
+    C_K0, C_S0, C_WITHIN, COMPONENTS, NCOMP, NSTATUS, NSUMS, STRAIN_RATE, STRESS, face_widths, update_shift,
+)
+
+#: the default cap: opposite faces approach by this fraction of the smallest radius per step
+CAP_PER_STEP = 1e-3
+#: ... or this many times the largest prescribed strain rate, whichever is more
+RATE_CAP_FACTOR = 10.0
+
+
+class CellKernel(NamedTuple):
+    active: bool
+    h: np.ndarray  # (3, 3) cell matrix, columns the cell vectors (updated in the cycle)
+    vel: np.ndarray  # (3, 3) the velocity gradient L of the last step
+    h_ref: np.ndarray  # (3, 3) h at the last neighbour build
+    mode: np.ndarray  # (6,) int64 STRAIN_RATE or STRESS per component
+    target: np.ndarray  # (6,) the strain rate (compression positive) or the stress
+    gain: float
+    max_rate: float  # the cap on abs(L_c), 1/time (0: the default cap, from the two below)
+    cap_speed: float
+    rate_floor: float
+    tolerance: float
+    scale: float
+    reach: float  # 2·r_max + skin at the last build
+    step0: int  # the model's cycle count at the start of this kernel call
+    sums: np.ndarray  # (threads, NSUMS)
+    status: np.ndarray  # (NSTATUS,)
+    shift: np.ndarray  # (27, 3) the image table h·k
+
+
+def _real(name, value, *, positive=False):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
+        raise InputError(argument=name, reason=f"must be a real number, got {value!r}")
+    value = float(value)
+    if positive and not value > 0:
+        raise InputError(argument=name, reason=f"must be positive, got {value!r}")
+    return value
+
+
+class SphereCell:
+    """The periodic cell of a sphere model (see the module docstring)."""
+
+    def __init__(self, lx=1.0, ly=1.0, lz=1.0, active=False):
+        self.active = bool(active)
+        self.h = np.diag([float(lx), float(ly), float(lz)])
+        self.h0 = self.h.copy()
+        self.h_ref = self.h.copy()
+        self.vel = np.zeros((3, 3))
+        self.mode = np.zeros(NCOMP, np.int64)
+        self.target = np.zeros(NCOMP)
+        self.gain = 0.5
+        self.max_strain_rate = None
+        self.tolerance = 1e-3
+        self.window = 100
+        self.stress_scale = None
+        self.reach = 0.0
+        self.status = np.zeros(NSTATUS)
+        self.shift = np.zeros((27, 3))
+        update_shift(self.h, self.shift)
+        self._sums = None
+
+    # ------------------------------------------------------------- control
+    def set_control(self, stress=None, strain_rate=None, gain=0.5, max_strain_rate=None, tolerance=1e-3,
+                    window=100, stress_scale=None):
+        """Set the mixed control: ``stress`` and ``strain_rate`` map components
+        ("xx", "yy", "zz", "xy", "xz", "yz") to targets; a component in neither has
+        strain rate 0.  Checks everything before it changes anything."""
+        if not self.active:
+            raise InputError("the model has no periodic cell: make it with Model(lx, ly, lz, periodic=True)")
+        stress = {} if stress is None else stress
+        strain_rate = {} if strain_rate is None else strain_rate
+        for arg, given in (("stress", stress), ("strain_rate", strain_rate)):
+            if not isinstance(given, dict):
+                raise InputError(argument=arg, reason=f"must map components {', '.join(COMPONENTS)} to numbers, "
+                                 f"got {given!r}")
+            for key in given:
+                if key not in COMPONENTS:
+                    raise InputError(argument=arg, reason=f"has component {key!r}; expected one of "
+                                     f"{', '.join(COMPONENTS)}")
+        both = set(stress) & set(strain_rate)
+        if both:
+            raise InputError(argument="stress", reason=f"component {sorted(both)[0]} is given both a stress and a "
+                             "strain rate; a component holds one or the other")
+        mode = np.full(NCOMP, STRAIN_RATE, np.int64)
+        target = np.zeros(NCOMP)
+        for c, name in enumerate(COMPONENTS):
+            if name in stress:
+                mode[c] = STRESS
+                target[c] = _real(f"stress[{name!r}]", stress[name])
+            elif name in strain_rate:
+                target[c] = _real(f"strain_rate[{name!r}]", strain_rate[name])
+        gain = _real("gain", gain, positive=True)
+        if not gain < 1.0:
+            raise InputError(argument="gain", reason=f"must be below 1 (a fraction of the error removed per step), "
+                             f"got {gain!r}")
+        cap = None if max_strain_rate is None else _real("max_strain_rate", max_strain_rate, positive=True)
+        tol = _real("tolerance", tolerance, positive=True)
+        if isinstance(window, bool) or not isinstance(window, numbers.Integral) or window < 1:
+            raise InputError(argument="window", reason=f"must be a positive whole number of cycles, got {window!r}")
+        scale = None if stress_scale is None else _real("stress_scale", stress_scale, positive=True)
+        if scale is None and (mode == STRESS).any() and not np.abs(target[mode == STRESS]).max() > 0:
+            raise InputError(argument="stress_scale", reason="is needed when every held stress is 0 (the "
+                             "tolerance is a fraction of it)")
+        self.mode, self.target, self.gain, self.max_strain_rate = mode, target, gain, cap
+        self.tolerance, self.window, self.stress_scale = tol, int(window), scale
+        self.status[C_WITHIN] = 0.0
+
+    def control(self):
+        """The control as a dict: components with their mode and target, and the settings."""
+        return {
+            "stress": {c: float(self.target[k]) for k, c in enumerate(COMPONENTS) if self.mode[k] == STRESS},
+            "strain_rate": {c: float(self.target[k]) for k, c in enumerate(COMPONENTS)
+                            if self.mode[k] == STRAIN_RATE},
+            "gain": self.gain, "max_strain_rate": self.max_strain_rate, "tolerance": self.tolerance,
+            "window": self.window, "stress_scale": self.stress_scale,
+        }
+
+    @property
+    def at_rest(self):
+        """No component held or moving: the cell keeps its shape."""
+        return not (self.mode == STRESS).any() and not (self.target != 0.0).any()
+
+    @property
+    def reached(self):
+        """Every held component within tolerance for ``window`` consecutive cycles (True
+        when no component is held)."""
+        return not (self.mode == STRESS).any() or self.status[C_WITHIN] >= self.window
+
+    # ------------------------------------------------------------- measurements
+    @property
+    def volume(self):
+        return float(abs(np.linalg.det(self.h)))
+
+    def widths(self):
+        """(3,) the distances between opposite faces."""
+        return face_widths(self.h)
+
+    def measured_stress(self):
+        """The cell stress of the last cycle's elastic forces (3 × 3, Σ d_a f_b / det h,
+        compression positive), as the controller read it; NaN before a cycle of a moving
+        cell (the contact pass does not sum it at rest: :func:`balldem.spheres.measure.stress_tensor`
+        measures it at any time)."""
+        s = self.status[C_S0:C_S0 + 9]
+        if not s.any():
+            return np.full((3, 3), np.nan)
+        return s.reshape(3, 3).copy()
+
+    def stiffness(self):
+        """The affine stiffnesses K_c (xx, yy, zz, xy, xz, yz) the controller used last."""
+        return self.status[C_K0:C_K0 + NCOMP].copy()
+
+    def deformation(self):
+        """F = h·h₀⁻¹, the deformation since the strain reference."""
+        return self.h @ np.linalg.inv(self.h0)
+
+    def strain(self):
+        """Engineering strains since the reference (compression positive): a dict with
+        xx, yy, zz, xy, xz, yz and volumetric (1 − det F)."""
+        f = self.deformation()
+        out = {}
+        for c, (a, b) in zip(COMPONENTS, ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):
+            out[c] = 1.0 - f[a, a] if a == b else -0.5 * (f[a, b] + f[b, a])
+        out["volumetric"] = 1.0 - float(np.linalg.det(f))
+        return out
+
+    def reset_strain(self):
+        self.h0 = self.h.copy()
+
+    # ------------------------------------------------------------- the cycle
+    def built(self, reach):
+        self.h_ref = self.h.copy()
+        self.reach = float(reach)
+
+    def kernel(self, threads, dt=None, rmin=None, step0=0) -> CellKernel:
+        if self._sums is None or self._sums.shape[0] != threads:
+            self._sums = np.zeros((threads, NSUMS))
+        if not self.active:
+            return CellKernel(False, self.h, self.vel, self.h_ref, self.mode, self.target, 0.5, 0.0, 0.0, 0.0, 1.0,
+                              1.0, 0.0, 0, self._sums, self.status, self.shift)
+        cap = 0.0 if self.max_strain_rate is None else self.max_strain_rate
+        speed = CAP_PER_STEP * rmin / dt if dt and rmin else 0.0
+        rates = np.abs(self.target[self.mode == STRAIN_RATE])
+        floor = RATE_CAP_FACTOR * float(rates.max()) if rates.size else 0.0
+        held = self.mode == STRESS
+        scale = self.stress_scale if self.stress_scale is not None else (
+            float(np.abs(self.target[held]).max()) if held.any() else 1.0)
+        return CellKernel(True, self.h, self.vel, self.h_ref, self.mode, self.target, self.gain, cap, speed, floor,
+                          self.tolerance, scale, self.reach, int(step0), self._sums, self.status, self.shift)
+
+    # ------------------------------------------------------------- state
+    def state_arrays(self):
+        return {"cell_h": self.h.copy(), "cell_h0": self.h0.copy(), "cell_h_ref": self.h_ref.copy(),
+                "cell_vel": self.vel.copy(), "cell_mode": self.mode.copy(), "cell_target": self.target.copy(),
+                "cell_status": self.status.copy()}
+
+    def state_meta(self):
+        return {"active": self.active, "gain": self.gain, "max_strain_rate": self.max_strain_rate,
+                "tolerance": self.tolerance, "window": self.window, "stress_scale": self.stress_scale,
+                "reach": self.reach}
+
+    @classmethod
+    def from_state(cls, arrays, meta):
+        c = cls()
+        c.active = bool(meta["active"])
+        c.h, c.h0, c.h_ref = (np.array(arrays[k], float) for k in ("cell_h", "cell_h0", "cell_h_ref"))
+        for key, value in (("cell_h", c.h), ("cell_h0", c.h0), ("cell_h_ref", c.h_ref)):
+            if value.shape != (3, 3) or not np.isfinite(value).all() or (c.active and not np.linalg.det(value) > 0):
+                raise ValueError(f"{key} must be a 3 × 3 cell matrix with a positive volume")
+        c.vel = np.array(arrays["cell_vel"], float).reshape(3, 3)
+        c.mode = np.array(arrays["cell_mode"], np.int64).reshape(NCOMP)
+        if not np.isin(c.mode, (STRAIN_RATE, STRESS)).all():
+            raise ValueError("cell_mode must hold the modes 0 (strain rate) or 1 (stress)")
+        c.target = np.array(arrays["cell_target"], float).reshape(NCOMP)
+        c.status = np.array(arrays["cell_status"], float).reshape(NSTATUS)
+        c.gain, c.max_strain_rate = float(meta["gain"]), meta["max_strain_rate"]
+        c.tolerance, c.window, c.stress_scale = float(meta["tolerance"]), int(meta["window"]), meta["stress_scale"]
+        c.reach = float(meta["reach"])
+        update_shift(c.h, c.shift)
+        return c
