@@ -34,8 +34,9 @@ import numpy as np
 
 from balldem.errors import InputError
 from balldem.generate.distributions import RadiusDistribution
-from balldem.kernels import layout as L
-from balldem.kernels.placement2d import DONE, FAILED, min_gap, place_discs
+from balldem.kernels.placement2d import (
+    DONE, FAILED, min_gap, min_gap_periodic, periodic_bins, periodic_insert, place_discs, place_discs_periodic,
+)
 
 #: uniforms drawn per call of the kernel (two per try)
 RANDOM_BLOCK = 1 << 16
@@ -67,8 +68,10 @@ class PlacementShortfallWarning(UserWarning):
 class Placement:
     """What :func:`random_placement` placed: centres ``x``, ``y`` and radii ``r``
     (largest first, the order of placement), the box, ``requested`` discs, the
-    ``solid_fraction`` Σπr²/box area of the discs placed, ``tries`` in all, and
-    ``numbers`` (the model's disc numbers, or None for a box)."""
+    ``solid_fraction`` Σπr²/area of the discs placed (the box's area, or the
+    cell's), ``tries`` in all, ``numbers`` (the model's disc numbers, or None for a
+    box), and ``cell``: the periodic cell's matrix h when the discs were placed
+    through its images (``box`` is then the rectangle around the cell), else None."""
 
     x: np.ndarray
     y: np.ndarray
@@ -77,15 +80,23 @@ class Placement:
     requested: int
     tries: int
     numbers: np.ndarray | None = None
+    cell: np.ndarray | None = None
 
     @property
     def n(self):
         return int(self.r.size)
 
     @property
-    def solid_fraction(self):
+    def area(self):
+        """The area the solid fraction is over: det h of the cell, or the box's."""
+        if self.cell is not None:
+            return float(abs(np.linalg.det(self.cell)))
         x0, y0, x1, y1 = self.box
-        return float(math.pi * np.sum(self.r * self.r) / ((x1 - x0) * (y1 - y0)))
+        return (x1 - x0) * (y1 - y0)
+
+    @property
+    def solid_fraction(self):
+        return float(math.pi * np.sum(self.r * self.r) / self.area)
 
     @property
     def complete(self):
@@ -169,31 +180,144 @@ def place(radii, box, rng, max_tries, obstacles=None):
     return px[nob:nob + k].copy(), py[nob:nob + k].copy(), k, total
 
 
+def _cell(h, name="target"):
+    """A periodic cell's matrix h (2 × 2, columns the cell vectors), checked."""
+    try:
+        h = np.array(h, float)
+    except (TypeError, ValueError):
+        raise InputError(argument=name, reason=f"must be a 2 × 2 cell matrix, got {h!r}"[:300]) from None
+    if h.shape != (2, 2) or not np.isfinite(h).all() or not abs(float(np.linalg.det(h))) > 0:
+        raise InputError(argument=name, reason=f"must be a 2 × 2 cell matrix with a positive area (its columns the "
+                         f"cell vectors), got {h.tolist()!r}"[:300])
+    return h
+
+
+def cell_box(h):
+    """The rectangle (x0, y0, x1, y1) around the parallelogram of the cell h."""
+    corners = h @ np.array([[0.0, 1.0, 0.0, 1.0], [0.0, 0.0, 1.0, 1.0]])
+    return (float(corners[0].min()), float(corners[1].min()), float(corners[0].max()), float(corners[1].max()))
+
+
+def image_obstacles(obstacles, h, box):
+    """The discs ``obstacles`` (x, y, r) with their images through the periodic cell
+    h (the 3 × 3 copies shifted by h·k, k ∈ {−1, 0, 1}²), as arrays: what a disc
+    placed in ``box`` inside the cell must avoid.  The copies that reach nowhere near
+    the box are left out by :func:`place`."""
+    ox, oy, orr = (np.asarray(v, float) for v in obstacles)
+    s = np.linalg.solve(h, np.vstack([ox, oy])) if ox.size else np.zeros((2, 0))
+    s -= np.floor(s)  # wrapped into the cell: the copies below reach every image that can touch it
+    xs, ys, rs = [], [], []
+    for k2 in (-1.0, 0.0, 1.0):
+        for k1 in (-1.0, 0.0, 1.0):
+            xs.append(h[0, 0] * (s[0] + k1) + h[0, 1] * (s[1] + k2))
+            ys.append(h[1, 0] * (s[0] + k1) + h[1, 1] * (s[1] + k2))
+            rs.append(orr)
+    return np.concatenate(xs), np.concatenate(ys), np.concatenate(rs)
+
+
+def place_periodic(radii, h, rng, max_tries, obstacles=None):
+    """Place ``radii`` (in the order given) in the periodic cell h without overlap
+    through its images (:func:`balldem.kernels.placement2d.place_discs_periodic`):
+    fractional centres uniform in [0, 1)², a disc may cross the cell's sides;
+    ``obstacles`` (x, y, r arrays) are discs already there (wrapped into the cell).
+    Returns (x, y, placed, tries) as :func:`place`, the centres x = h·s inside the
+    parallelogram."""
+    radii = np.ascontiguousarray(radii, float)
+    ox, oy, orr = (np.zeros(0), np.zeros(0), np.zeros(0)) if obstacles is None else (
+        np.asarray(v, float) for v in obstacles)
+    m, nob = radii.size, ox.size
+    if m == 0:
+        return np.zeros(0), np.zeros(0), 0, 0
+    rmax = max(float(radii.max()), float(orr.max()) if nob else 0.0)
+    h00, h01, h10, h11 = float(h[0, 0]), float(h[0, 1]), float(h[1, 0]), float(h[1, 1])
+    n1, n2 = periodic_bins(h00, h01, h10, h11, 2.0 * rmax)
+    if n1 < 1 or n2 < 1:
+        raise InputError(argument="distribution", reason=f"has discs up to radius {rmax:g}, wider than the periodic "
+                         f"cell {h.tolist()!r} across (a disc would overlap its own image)")
+    cap = m + nob
+    ps1, ps2, pr = np.zeros(cap), np.zeros(cap), np.zeros(cap)
+    if nob:
+        s = np.linalg.solve(h, np.vstack([ox, oy]))
+        s -= np.floor(s)
+        ps1[:nob], ps2[:nob] = np.minimum(s[0], np.nextafter(1.0, 0.0)), np.minimum(s[1], np.nextafter(1.0, 0.0))
+        pr[:nob] = orr
+    head = -np.ones(n1 * n2, np.int64)
+    nxt = -np.ones(cap, np.int64)
+    for j in range(nob):
+        periodic_insert(j, ps1[j], ps2[j], head, nxt, n1, n2)
+    k, t, count, total = 0, 0, nob, 0
+    while True:
+        rand = rng.random(RANDOM_BLOCK)
+        k, t, count, used, status = place_discs_periodic(k, t, count, radii, rand, max_tries, ps1, ps2, pr, head,
+                                                         nxt, n1, n2, h00, h01, h10, h11)
+        total += used // 2
+        if status == DONE or status == FAILED:
+            break
+    s1, s2 = ps1[nob:nob + k], ps2[nob:nob + k]
+    return h00 * s1 + h01 * s2, h10 * s1 + h11 * s2, k, total
+
+
+def _inside_cell(box, h):
+    """Whether the rectangle ``box`` lies inside the parallelogram of the cell h."""
+    x0, y0, x1, y1 = box
+    s = np.linalg.solve(h, np.array([[x0, x1, x0, x1], [y0, y0, y1, y1]]))
+    eps = 1e-12
+    return bool((s >= -eps).all() and (s <= 1.0 + eps).all())
+
+
+def _into_working_space(model, x, y, h):
+    """The images of the centres (x, y) inside the model's working space, where a
+    centre of a deformed cell lies outside it (``create_discs`` creates discs
+    only there); raises InputError when a centre has no image inside."""
+    W, H = model.width, model.height
+    x, y = x.copy(), y.copy()
+    out = (x < 0) | (x > W) | (y < 0) | (y > H)
+    for k2 in (0.0, -1.0, 1.0):
+        for k1 in (0.0, -1.0, 1.0):
+            if not out.any():
+                return x, y
+            xi = x + h[0, 0] * k1 + h[0, 1] * k2
+            yi = y + h[1, 0] * k1 + h[1, 1] * k2
+            ok = out & (xi >= 0) & (xi <= W) & (yi >= 0) & (yi <= H)
+            x[ok], y[ok] = xi[ok], yi[ok]
+            out &= ~ok
+    if out.any():
+        k = int(np.argmax(out))
+        raise InputError(argument="target", reason=f"is a periodic cell deformed past its working space "
+                         f"0 ≤ x ≤ {W:g}, 0 ≤ y ≤ {H:g}: the centre ({x[k]:.6g}, {y[k]:.6g}) has no image in it, "
+                         "and discs are created only there; place the discs before the cell deforms")
+    return x, y
+
+
 def random_placement(target, distribution, n=None, solid_fraction=None, *, seed=0, type=1, box=None,
                      max_tries=10_000, allow_shortfall=False):
-    """Place polydisperse discs without overlap in a rectangle, largest first.
+    """Place polydisperse discs without overlap in a rectangle or a periodic cell,
+    largest first.
 
     Parameters
     ----------
-    target : balldem.Model or (x0, y0, x1, y1)
-        A model (the discs are created in it with :meth:`~balldem.Model.create_discs`,
-        their radii and masses set per disc, avoiding the discs it has), or a box
-        (only the arrays are returned).
+    target : balldem.Model, (x0, y0, x1, y1) or a 2 × 2 cell matrix
+        A model (the discs are created in it with :meth:`~balldem.Model.create_discs`
+        and given their radii and masses with :meth:`~balldem.Model.set_radii`,
+        avoiding the discs it has); a box (only the arrays are returned); or the
+        matrix h of a periodic cell (its columns the cell vectors; arrays only,
+        placed through the images as in a periodic model).
     distribution : RadiusDistribution
         Where the radii come from (:mod:`balldem.generate.distributions`).
     n, solid_fraction : int or float
-        Exactly one: the number of discs, or the solid fraction Σπr²/A of the box
-        they are to reach (radii are drawn until their area reaches it).
+        Exactly one: the number of discs, or the solid fraction Σπr²/A of the box or
+        cell they are to reach (radii are drawn until their area reaches it).
     seed : int or numpy.random.Generator
         Seeds NumPy's PCG64; the same seed gives the same discs bit for bit.
     type : int
         Model only: the discs' type.  It must have a density and no discs yet; its
-        radius is set to the smallest radius placed (so the critical time step, from
-        the type's lightest disc, is right).  Do not change its radius or density
-        afterwards: :meth:`~balldem.Model.set_type` gives every disc of a type the
-        type's one radius and mass.
+        radius is set to the smallest radius placed.  A later ``set_type`` of its
+        radius gives every disc of the type that one radius again.
     box : (x0, y0, x1, y1), optional
-        Model only: the rectangle (default the working space).
+        Model only: the rectangle the discs lie wholly inside.  Default: the working
+        space, or in a periodic model the whole cell, through its images (below).
+        In a periodic model a box must lie inside the cell; the discs it has and
+        their images are avoided.
     max_tries : int
         Tries of one disc before the placement gives up (default 10 000).
     allow_shortfall : bool
@@ -204,20 +328,42 @@ def random_placement(target, distribution, n=None, solid_fraction=None, *, seed=
     Returns
     -------
     Placement
-        Centres, radii (largest first), the solid fraction reached, the tries, and
-        for a model the new discs' ``numbers``.
+        Centres, radii (largest first), the solid fraction reached, the tries, for
+        a model the new discs' ``numbers``, and for a periodic cell its ``cell``.
+
+    Notes
+    -----
+    In a periodic model with no box (and for a cell matrix target) the centres are
+    uniform over the cell, whatever its shape (fractional coordinates s uniform in
+    [0, 1)², x = h·s), a disc may cross the cell's sides, and overlaps are tested
+    against every periodic image (:func:`balldem.kernels.placement2d.place_discs_periodic`),
+    so the assembly has no gaps along the sides and a solid fraction over the cell's
+    area det h.  A centre of a cell deformed past the working space is created at
+    an image inside it.
     """
     from balldem.model.model import Model
 
     model = target if isinstance(target, Model) else None
+    cell = None  # the matrix h when the placement is periodic (through the images)
     if model is None:
         if box is not None:
             raise InputError(argument="box", reason="is for a model target; for a box target pass the box as "
                              f"target, got target {target!r} and box {box!r}"[:300])
-        box = _box(target, "target")
+        if np.shape(target) == (2, 2):
+            cell = _cell(target)
+            box = cell_box(cell)
+        else:
+            box = _box(target, "target")
+    elif model.periodic and box is None:
+        cell = model.cell_matrix
+        box = cell_box(cell)
     else:
         box = _box((0.0, 0.0, model.width, model.height) if box is None else box)
-        if box[0] < 0 or box[1] < 0 or box[2] > model.width or box[3] > model.height:
+        if model.periodic:
+            if not _inside_cell(box, model.cell_matrix):
+                raise InputError(argument="box", reason=f"must lie inside the periodic cell {model.cell_matrix.tolist()!r} "
+                                 f"(its discs would overlap images of others), got {box!r}")
+        elif box[0] < 0 or box[1] < 0 or box[2] > model.width or box[3] > model.height:
             raise InputError(argument="box", reason=f"must lie in the working space 0 ≤ x ≤ {model.width}, "
                              f"0 ≤ y ≤ {model.height}, got {box!r}")
     if not isinstance(distribution, RadiusDistribution):
@@ -237,9 +383,17 @@ def random_placement(target, distribution, n=None, solid_fraction=None, *, seed=
     if isinstance(max_tries, bool) or not isinstance(max_tries, numbers.Integral) or max_tries < 1:
         raise InputError(argument="max_tries", reason=f"must be a positive integer, got {max_tries!r}")
     x0, y0, x1, y1 = box
-    if 2.0 * distribution.rmax > min(x1 - x0, y1 - y0):
-        raise InputError(argument="distribution", reason=f"has discs up to radius {distribution.rmax:g}, which do "
-                         f"not fit in the box {box!r}")
+    if cell is not None:
+        n1, n2 = periodic_bins(cell[0, 0], cell[0, 1], cell[1, 0], cell[1, 1], 2.0 * distribution.rmax)
+        if n1 < 1 or n2 < 1:
+            raise InputError(argument="distribution", reason=f"has discs up to radius {distribution.rmax:g}, wider "
+                             f"than the periodic cell {cell.tolist()!r} across (a disc would overlap its own image)")
+        area = float(abs(np.linalg.det(cell)))
+    else:
+        if 2.0 * distribution.rmax > min(x1 - x0, y1 - y0):
+            raise InputError(argument="distribution", reason=f"has discs up to radius {distribution.rmax:g}, which "
+                             f"do not fit in the box {box!r}")
+        area = (x1 - x0) * (y1 - y0)
     if model is not None:
         types = model.types
         types.require(type, "density", what="disc")  # raises, naming the type and what it lacks
@@ -249,16 +403,20 @@ def random_placement(target, distribution, n=None, solid_fraction=None, *, seed=
                              f"smallest radius placed), got type {type!r}, which has "
                              f"{int((d.type_number[:d.n] == int(type)).sum())} discs")
     rng = _rng(seed)
-    area = (x1 - x0) * (y1 - y0)
     radii = draw_radii(distribution, rng, n=n, area=None if solid_fraction is None else float(solid_fraction) * area)
     radii = radii[np.argsort(-radii, kind="stable")]
     if model is not None:
         obstacles = (model.state.discs.x, model.state.discs.y, model.state.discs.radius)
+        if model.periodic and cell is None and model.n:
+            obstacles = image_obstacles(obstacles, model.cell_matrix, box)
         if model.max_discs is not None:
             model.state.discs.check_room(radii.size)
     else:
         obstacles = None
-    x, y, placed, tries = place(radii, box, rng, int(max_tries), obstacles)
+    if cell is not None:
+        x, y, placed, tries = place_periodic(radii, cell, rng, int(max_tries), obstacles)
+    else:
+        x, y, placed, tries = place(radii, box, rng, int(max_tries), obstacles)
     if placed < radii.size:
         phi = math.pi * float(np.sum(radii[:placed] ** 2)) / area
         target_phi = math.pi * float(np.sum(radii ** 2)) / area
@@ -275,47 +433,39 @@ def random_placement(target, distribution, n=None, solid_fraction=None, *, seed=
     r = radii[:placed].copy()
     numbers_ = None
     if model is not None and placed:
+        cx, cy = (x, y) if cell is None else _into_working_space(model, x, y, cell)
         model.set_type(type, radius=float(r.min()))
-        numbers_ = model.create_discs(x, y, type)
-        set_radii(model, numbers_, r)
-    return Placement(x, y, r, box, int(radii.size), int(tries), numbers_)
+        numbers_ = model.create_discs(cx, cy, type)
+        model.set_radii(numbers_, r)
+    return Placement(x, y, r, box, int(radii.size), int(tries), numbers_, cell)
 
 
 def set_radii(model, discs, radii):
     """Give discs ``discs`` (numbers) the radii ``radii`` and the masses of their
-    type's density, m = ρπr², I = mr²/2 (docs/engine.md, "State and units"), per disc.
-
-    The model has no per-disc radius API (a type has one radius: ``set_type``
-    gives it to all its discs); this writes the disc arrays' radius and inverse
-    mass rows (:mod:`balldem.kernels.layout`), marks the neighbour lists stale (a
-    grown disc may reach a pair the Verlet list does not hold) and makes the
-    energy guard take a new reference (the strain energy changes outside the
-    cycle; :mod:`balldem.model.guard`), through a public call that changes
-    nothing else.  A ``Model.set_radii(discs, radii)`` would be its proper home.
-    Checkpoints keep per-disc radii and masses (the disc arrays are saved whole).
-    """
-    d = model.state.discs
-    slots = d.slots_of(discs)
-    r = np.asarray(radii, float)
-    if r.shape != slots.shape or not (np.isfinite(r).all() and (r > 0).all()):
-        raise InputError(argument="radii", reason=f"must be one positive finite radius per disc ({slots.size}), "
-                         f"got shape {r.shape}")
-    tn = d.type_number[slots]
-    rho = np.array([model.types.require(int(t), "density", what="disc").density for t in tn])
-    mass = rho * math.pi * r * r
-    d.D[L.RADIUS, slots] = r
-    d.D[L.INV_MASS, slots] = 1.0 / mass
-    d.D[L.INV_INERTIA, slots] = 1.0 / (0.5 * mass * r * r)
-    model.state.contacts.stale = True
-    model.set_local_damping(model.local_damping)  # a public edit that changes nothing: drops the guard's reference
+    type's density: :meth:`balldem.Model.set_radii` (kept here for the scripts that
+    call it from :mod:`balldem.generate`)."""
+    model.set_radii(discs, radii)
 
 
-def check_no_overlap(x, y, r, tolerance=0.0):
+def check_no_overlap(x, y, r, tolerance=0.0, cell=None):
     """The smallest gap between the discs (x, y, r) and the pair, (gap, i, j), from a
     cell grid (:func:`balldem.kernels.placement2d.min_gap`); gap < −tolerance is an
-    overlap."""
+    overlap.  With ``cell`` (a periodic cell's matrix h) the gaps are by the minimum
+    image through the cell (:func:`balldem.kernels.placement2d.min_gap_periodic`)."""
     x, y, r = (np.ascontiguousarray(v, float) for v in (x, y, r))
     if x.size < 2:
         return math.inf, -1, -1
+    if cell is not None:
+        h = _cell(cell, "cell")
+        s = np.linalg.solve(h, np.vstack([x, y]))
+        s -= np.floor(s)
+        s = np.minimum(s, np.nextafter(1.0, 0.0))
+        n1, n2 = periodic_bins(h[0, 0], h[0, 1], h[1, 0], h[1, 1], 2.0 * float(r.max()))
+        if n1 < 1 or n2 < 1:
+            raise InputError(argument="r", reason=f"has discs up to radius {float(r.max()):g}, wider than the "
+                             f"periodic cell {h.tolist()!r} across")
+        gap, i, j = min_gap_periodic(np.ascontiguousarray(s[0]), np.ascontiguousarray(s[1]), r, n1, n2,
+                                     h[0, 0], h[0, 1], h[1, 0], h[1, 1])
+        return float(gap), int(i), int(j)
     gap, i, j = min_gap(x, y, r, 2.0 * float(r.max()))
     return float(gap), int(i), int(j)

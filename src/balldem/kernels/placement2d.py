@@ -120,3 +120,156 @@ def min_gap(x, y, r, cell):
                             bj = j
                     j = nxt[j]
     return best, bi, bj
+
+
+# ---------------------------------------------------------------------- the periodic cell
+# A periodic cell is the parallelogram of the columns of its matrix h; a point is
+# x = h·s with fractional coordinates s ∈ [0, 1)².  The grid is n1 × n2 bins in s,
+# each at least 2·r_max wide between its sides (:func:`periodic_bins`), so a disc
+# that overlaps a candidate — through any image — lies in one of the 3 × 3 bins
+# around the candidate's, the image given by the wrap of the bin index: a bin
+# index that runs past n is bin 0 of the next copy of the cell (image k = +1).
+# With n < 3 a bin is reached by two offsets, with two images: both are tested.
+
+
+@njit(cache=True)
+def periodic_bins(h00, h01, h10, h11, size):
+    """Bins of the fractional grid along s₁ and s₂, each at least ``size`` wide: the
+    distance between the cell's sides along s₁ is det h / ‖a₂‖ (a₂ = (h01, h11)),
+    along s₂ det h / ‖a₁‖ (as :func:`balldem.kernels.cell2d.cell_bins`).  (0, 0) when
+    the cell is narrower than ``size`` in either direction."""
+    det = abs(h00 * h11 - h01 * h10)
+    len1 = np.sqrt(h00 * h00 + h10 * h10)
+    len2 = np.sqrt(h01 * h01 + h11 * h11)
+    return int(det / len2 / size), int(det / len1 / size)
+
+
+@njit(cache=True)
+def periodic_insert(k, s1, s2, head, nxt, n1, n2):
+    """Put disc k (fractional centre s1, s2 in [0, 1)) into the periodic grid."""
+    b1 = min(max(int(s1 * n1), 0), n1 - 1)
+    b2 = min(max(int(s2 * n2), 0), n2 - 1)
+    c = b2 * n1 + b1
+    nxt[k] = head[c]
+    head[c] = k
+
+
+@njit(cache=True)
+def fits_periodic(s1, s2, r, ps1, ps2, pr, head, nxt, n1, n2, h00, h01, h10, h11):
+    """True when the disc of radius r at fractional centre (s1, s2) overlaps no disc
+    in the periodic grid nor any of their images (touching is allowed)."""
+    b1 = min(max(int(s1 * n1), 0), n1 - 1)
+    b2 = min(max(int(s2 * n2), 0), n2 - 1)
+    for o2 in range(-1, 2):
+        c2 = b2 + o2
+        k2 = 0.0
+        while c2 < 0:
+            c2 += n2
+            k2 -= 1.0
+        while c2 >= n2:
+            c2 -= n2
+            k2 += 1.0
+        for o1 in range(-1, 2):
+            c1 = b1 + o1
+            k1 = 0.0
+            while c1 < 0:
+                c1 += n1
+                k1 -= 1.0
+            while c1 >= n1:
+                c1 -= n1
+                k1 += 1.0
+            j = head[c2 * n1 + c1]
+            while j >= 0:
+                d1 = ps1[j] + k1 - s1
+                d2 = ps2[j] + k2 - s2
+                dx = h00 * d1 + h01 * d2
+                dy = h10 * d1 + h11 * d2
+                s = pr[j] + r
+                if dx * dx + dy * dy < s * s:
+                    return False
+                j = nxt[j]
+    return True
+
+
+@njit(cache=True)
+def place_discs_periodic(k, tries, count, radii, rand, max_tries, ps1, ps2, pr, head, nxt, n1, n2,
+                         h00, h01, h10, h11):
+    """Place discs ``radii[k:]`` in the periodic cell h, in order, from try ``tries``
+    of disc ``k`` (as :func:`place_discs`): each try takes two numbers u of ``rand``
+    as the fractional centre s = (u₁, u₂), uniform over the cell whatever its shape
+    (x = h·s is a linear map), and the disc may cross the cell's sides.  ``ps1, ps2,
+    pr`` hold the ``count`` discs in the grid (obstacles, then the placed ones), by
+    fractional centre.  Returns (k, tries, count, used, status)."""
+    m = radii.shape[0]
+    p = 0
+    nr = rand.shape[0]
+    while k < m:
+        r = radii[k]
+        if tries >= max_tries:
+            return k, tries, count, p, FAILED
+        if p + 2 > nr:
+            return k, tries, count, p, NEED_RANDOM
+        s1 = rand[p]
+        s2 = rand[p + 1]
+        p += 2
+        tries += 1
+        if fits_periodic(s1, s2, r, ps1, ps2, pr, head, nxt, n1, n2, h00, h01, h10, h11):
+            ps1[count] = s1
+            ps2[count] = s2
+            pr[count] = r
+            periodic_insert(count, s1, s2, head, nxt, n1, n2)
+            count += 1
+            k += 1
+            tries = 0
+    return k, tries, count, p, DONE
+
+
+@njit(cache=True)
+def min_gap_periodic(s1, s2, r, n1, n2, h00, h01, h10, h11):
+    """The smallest gap between the discs (fractional centres s1, s2 in [0, 1), radii
+    r) by the minimum image through the cell h, over the pairs in neighbouring bins
+    of an n1 × n2 grid of bins at least 2·r_max wide (:func:`periodic_bins`), and the
+    pair (i, j); +inf and (−1, −1) when no pair is that close.  A check, O(N)."""
+    n = s1.shape[0]
+    head = -np.ones(n1 * n2, np.int64)
+    nxt = -np.ones(n, np.int64)
+    for k in range(n):
+        periodic_insert(k, s1[k], s2[k], head, nxt, n1, n2)
+    best = np.inf
+    bi = -1
+    bj = -1
+    for i in range(n):
+        b1 = min(max(int(s1[i] * n1), 0), n1 - 1)
+        b2 = min(max(int(s2[i] * n2), 0), n2 - 1)
+        for o2 in range(-1, 2):
+            c2 = b2 + o2
+            k2 = 0.0
+            while c2 < 0:
+                c2 += n2
+                k2 -= 1.0
+            while c2 >= n2:
+                c2 -= n2
+                k2 += 1.0
+            for o1 in range(-1, 2):
+                c1 = b1 + o1
+                k1 = 0.0
+                while c1 < 0:
+                    c1 += n1
+                    k1 -= 1.0
+                while c1 >= n1:
+                    c1 -= n1
+                    k1 += 1.0
+                j = head[c2 * n1 + c1]
+                while j >= 0:
+                    if j > i:
+                        d1 = s1[j] + k1 - s1[i]
+                        d2 = s2[j] + k2 - s2[i]
+                        dx = h00 * d1 + h01 * d2
+                        dy = h10 * d1 + h11 * d2
+                        g = np.sqrt(dx * dx + dy * dy) - r[i] - r[j]
+                        if g < best:
+                            best = g
+                            bi = i
+                            bj = j
+                    j = nxt[j]
+    return best, bi, bj

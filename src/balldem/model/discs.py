@@ -151,6 +151,14 @@ class DiscArrays:
         self.D[L.INV_MASS, :self.n][mask] = 1.0 / mass
         self.D[L.INV_INERTIA, :self.n][mask] = 1.0 / inertia
 
+    def set_radii(self, slots, radius, mass, inertia):
+        """Give the discs in ``slots`` their own ``radius``, ``mass`` and moment of
+        ``inertia`` (arrays of one value per slot, checked by the caller:
+        :meth:`balldem.Model.set_radii`)."""
+        self.D[L.RADIUS, slots] = radius
+        self.D[L.INV_MASS, slots] = 1.0 / mass
+        self.D[L.INV_INERTIA, slots] = 1.0 / inertia
+
     # ------------------------------------------------------------- kinematics
     @staticmethod
     def fix_flags(x=False, y=False, spin=False):

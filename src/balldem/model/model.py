@@ -21,6 +21,8 @@ and stable.
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import functools
 
 import numba
@@ -259,6 +261,70 @@ class Model:
         self.state.contacts.stale = True
         self._timestep = None
         return np.arange(s.start + 1, s.stop + 1)
+
+    @_edits
+    def set_radii(self, discs, radii):
+        """Give discs radii of their own, and the masses of their type's density.
+
+        Parameters
+        ----------
+        discs : sequence of int
+            Disc numbers (1-based), each once.
+        radii : float or sequence of float
+            One positive radius per disc, or one for them all.
+
+        Each disc gets m = ρπr² and I = mr²/2 (docs/engine.md, "State and units"),
+        ρ its type's density.  The critical time step follows the lightest disc of
+        each type (:attr:`critical_timestep`), so :attr:`timestep` is FRACTION × the
+        critical step of the smallest disc after the call.  The neighbour lists are
+        rebuilt at the next cycle and the energy guard takes a new reference.  The
+        radii and masses are part of the checkpoint.  A later ``set_type`` of the
+        type's radius gives every disc of the type that one radius again (and of its
+        density, the type's one mass).  Everything is checked before anything
+        changes: a bad argument raises :class:`InputError` naming it.
+        """
+        d = self.state.discs
+        if isinstance(discs, (str, bytes)):
+            raise InputError(argument="discs", reason=f"must be disc numbers, got {discs!r}")
+        try:
+            numbers = np.atleast_1d(np.asarray(discs))
+        except (TypeError, ValueError):
+            raise InputError(argument="discs", reason=f"must be disc numbers, got {discs!r}"[:300]) from None
+        if numbers.ndim != 1:
+            raise InputError(argument="discs", reason=f"must be a sequence of disc numbers, got shape {numbers.shape}")
+        try:
+            slots = d.slots_of(numbers)
+        except InputError as exc:
+            raise InputError(argument="discs", reason=str(exc)) from None
+        if np.unique(slots).size != slots.size:
+            raise InputError(argument="discs", reason="must name each disc once (a disc given twice would get two "
+                             "radii)")
+        try:
+            r = np.asarray(radii, float)
+        except (TypeError, ValueError, OverflowError):
+            raise InputError(argument="radii", reason=f"must be real numbers, got {radii!r}"[:300]) from None
+        if r.ndim == 0:
+            r = np.full(slots.size, float(r))
+        if r.shape != slots.shape:
+            raise InputError(argument="radii", reason=f"must be one radius per disc ({slots.size}) or one for all, "
+                             f"got shape {r.shape}")
+        bad = ~(np.isfinite(r) & (r > 0))
+        if bad.any():
+            k = int(np.argmax(bad))
+            raise InputError(argument="radii", reason=f"must be positive and finite, got {float(r[k])!r} for disc "
+                             f"{int(numbers[k])}")
+        tn = d.type_number[slots]
+        rho = np.empty(slots.size)
+        for t in np.unique(tn):
+            entry = self.types.types.get(int(t))
+            if entry is None or entry.density is None:
+                raise InputError(argument="discs", reason=f"include discs of type {int(t)}, which has no density "
+                                 f"(set it with set_type({int(t)}, density=...))")
+            rho[tn == t] = entry.density
+        mass = rho * np.pi * r * r
+        d.set_radii(slots, r, mass, 0.5 * mass * r * r)
+        self.state.contacts.stale = True
+        self._timestep = None
 
     def create_disc(self, x, y, type):
         """Create one disc (BALL's CREATE X Y ITYPE); returns its number (1-based)."""
@@ -741,7 +807,28 @@ class Model:
         used = np.unique(d.type_number[:d.n]).tolist()
         if not used:
             raise InputError("there are no discs, so there is no time step")
-        return critical_step(self.types, used, self._damping)
+        return critical_step(self._lightest_types(used), used, self._damping)
+
+    def _lightest_types(self, used):
+        """The type table the critical step is computed from: the model's, unless the
+        discs of a type have radii of their own (:meth:`set_radii`); then a copy in
+        which that type's radius is its smallest disc's (with m = ρπr² the smallest
+        disc of a type is its lightest)."""
+        d = self.state.discs
+        tn, r = d.type_number[:d.n], d.radius
+        table = None
+        for t in used:
+            entry = self.types.types.get(t)
+            if entry is None or entry.radius is None:
+                continue  # critical_step says what is missing
+            mask = tn == t
+            rmin = float(r[mask].min())
+            if rmin != entry.radius:
+                if table is None:
+                    table = copy.copy(self.types)
+                    table.types = dict(self.types.types)
+                table.types[t] = dataclasses.replace(entry, radius=rmin)
+        return self.types if table is None else table
 
     @property
     def timestep(self):
