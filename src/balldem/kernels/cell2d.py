@@ -30,10 +30,11 @@ from balldem.kernels.neighbours2d import carry_pair_values
 
 #: the component modes of the mixed control
 STRAIN_RATE, STRESS = 0, 1
-#: per-thread sums written by the contact pass: Σ l_a f_b (xx, xy, yx, yy), then the
-#: stiffness sums of the three controlled components (xx, yy, xy)
-S_XX, S_XY, S_YX, S_YY, K_XX, K_YY, K_XY = range(7)
-NSUMS = 7
+#: per-thread sums written by the contact pass: Σ l_a f_b (xx, xy, yx, yy) of the elastic
+#: forces, the stiffness sums of the three controlled components (xx, yy, xy), and the
+#: power of the mean field on the whole contact forces, Σ f·(L·d)
+S_XX, S_XY, S_YX, S_YY, K_XX, K_YY, K_XY, S_WORK = range(8)
+NSUMS = 8
 #: the cell's status vector: consecutive cycles within tolerance, then the
 #: last measured stress (xx, xy, yx, yy over det h) and stiffnesses (xx, yy, xy)
 C_WITHIN, C_SXX, C_SXY, C_SYX, C_SYY, C_KXX, C_KYY, C_KXY = range(8)
@@ -199,10 +200,42 @@ def build_cell_pairs(n, D, h, skin, n1, n2, old_start, old_pj, old_fs, old_fn):
 
 
 @njit(cache=True)
-def cell_control(cell, nt, dt, new_stiffness):
-    """The mixed controller (after the contact pass, before the motion): reads the
-    per-thread sums, sets the velocity gradient L of the coming step component by
-    component, and returns the work the cell does on the discs in this step.
+def advance_cell(cell, dt, f):
+    """The cell's step, before the motion of the discs: L ← the controller's L for
+    this step (``vel_next``, set at the end of the last cycle), h ← h + L·h·Δt
+    (ḣ = L·h), and into ``f`` the deformation since the last neighbour build,
+    F = h·h_ref⁻¹ (the discs' reference positions move with it).  Returns the area
+    det h before the step: the area of this cycle's stress sums."""
+    h = cell.h
+    L = cell.vel
+    area = h[0, 0] * h[1, 1] - h[0, 1] * h[1, 0]
+    for a in range(2):
+        for b in range(2):
+            L[a, b] = cell.vel_next[a, b]
+    h00 = h[0, 0] + (L[0, 0] * h[0, 0] + L[0, 1] * h[1, 0]) * dt
+    h01 = h[0, 1] + (L[0, 0] * h[0, 1] + L[0, 1] * h[1, 1]) * dt
+    h10 = h[1, 0] + (L[1, 0] * h[0, 0] + L[1, 1] * h[1, 0]) * dt
+    h11 = h[1, 1] + (L[1, 0] * h[0, 1] + L[1, 1] * h[1, 1]) * dt
+    h[0, 0] = h00
+    h[0, 1] = h01
+    h[1, 0] = h10
+    h[1, 1] = h11
+    deformation_since_build(cell, f)
+    return area
+
+
+@njit(cache=True)
+def cell_control(cell, nt, dt, new_stiffness, area):
+    """The mixed controller (after the motion): reads this cycle's stress from the
+    per-thread sums, returns the work the cell did on the discs in this step, and sets
+    the velocity gradient of the next step (``vel_next``) component by component.
+
+    The stress is the Love–Weber sum Σ_c d ⊗ f (thesis eq. 4.13) of this cycle's
+    elastic contact forces over the cell area ``area`` (det h of this cycle), summed
+    in the contact pass: :func:`balldem.measure.stress_tensor`'s, to round-off.  The
+    work is −Σ_c f·(L·d) Δt over the whole contact forces (dashpots included: they
+    dissipate the mean field's motion too), summed in the same pass with the L of the
+    last step (first order in Δt, as the rest of the energy balance).
 
     For a component c = xx, yy, xy:
 
@@ -213,23 +246,22 @@ def cell_control(cell, nt, dt, new_stiffness):
       a_n = n·E_c·d, a_t = t·E_c·d (E_c the unit strain of the component): the strain
       that removes the error if the discs followed the cell affinely, times the
       gain g < 1.  The stress answers an affine step at once (every disc moves
-      with the cell) and the non-affine relaxation only softens it, so the error
-      decays without overshoot for any packing; K = 0 (no contact) compresses or
-      extends at the cap.  (The derivation of PFC's servo gain, here per
-      component of the cell; YADE's PeriTriaxController uses the same stiffness
-      estimate.)
+      with the cell) and the non-affine relaxation only softens it; the rate set from
+      this cycle's stress acts in the next step, so the error follows
+      e₊₁ = e − g·e₋₁ at worst, which decays for every 0 < g < 1 (the servo walls'
+      argument, :mod:`balldem.model.servo`); K = 0 (no contact) compresses or
+      extends at the cap.  (The derivation of PFC's servo gain, here per component
+      of the cell; YADE's PeriTriaxController uses the same stiffness estimate.)
 
     K is summed every :data:`STIFFNESS_EVERY` steps (``new_stiffness``; counted from
     the model's first step, so a restarted run sums on the same steps) and kept in
-    between: it only sets the gain, and its sums cost a quarter of the contact pass.
-    σ is the stress of this cycle's forces, compression positive; the work is
-    −A σ:L Δt (σ:L = σ_xx L_xx + σ_yy L_yy + 2 σ_xy L_xy).
+    between: it only sets the gain.
     """
     h = cell.h
     L = cell.vel
+    nxt = cell.vel_next
     sums = cell.sums
     st = cell.status
-    area = h[0, 0] * h[1, 1] - h[0, 1] * h[1, 0]
     acc = np.zeros(NSUMS)
     for t in range(nt):
         for q in range(NSUMS):
@@ -246,6 +278,7 @@ def cell_control(cell, nt, dt, new_stiffness):
         st[C_KXX] = acc[K_XX] / area
         st[C_KYY] = acc[K_YY] / area
         st[C_KXY] = acc[K_XY] / area
+    work = -acc[S_WORK] * dt
     cap = cell.max_rate
     if cap == 0.0:
         # the default cap, from the present cell (a function of the state alone, so that
@@ -273,21 +306,29 @@ def cell_control(cell, nt, dt, new_stiffness):
             r = -cap
         rates[c] = r
     st[C_WITHIN] = st[C_WITHIN] + 1.0 if within else 0.0
-    L[0, 0] = rates[0]
-    L[1, 1] = rates[1]
-    L[0, 1] = rates[2]
-    L[1, 0] = rates[2]
-    work = -area * (sxx * rates[0] + syy * rates[1] + 2.0 * sxy * rates[2]) * dt
-    # ḣ = L h over the step (the discs follow in the motion loop)
-    h00 = h[0, 0] + (L[0, 0] * h[0, 0] + L[0, 1] * h[1, 0]) * dt
-    h01 = h[0, 1] + (L[0, 0] * h[0, 1] + L[0, 1] * h[1, 1]) * dt
-    h10 = h[1, 0] + (L[1, 0] * h[0, 0] + L[1, 1] * h[1, 0]) * dt
-    h11 = h[1, 1] + (L[1, 0] * h[0, 1] + L[1, 1] * h[1, 1]) * dt
-    h[0, 0] = h00
-    h[0, 1] = h01
-    h[1, 0] = h10
-    h[1, 1] = h11
+    nxt[0, 0] = rates[0]
+    nxt[1, 1] = rates[1]
+    nxt[0, 1] = rates[2]
+    nxt[1, 0] = rates[2]
     return work
+
+
+@njit(cache=True)
+def deformation_since_build(cell, f):
+    """F = h·h_ref⁻¹ into ``f``: the deformation of the cell since the last neighbour
+    build, which carries the discs' reference positions (the rebuild test compares a
+    disc with F·x_ref, so that it sees the fluctuations alone)."""
+    h = cell.h
+    r = cell.h_ref
+    det = r[0, 0] * r[1, 1] - r[0, 1] * r[1, 0]
+    i00 = r[1, 1] / det
+    i01 = -r[0, 1] / det
+    i10 = -r[1, 0] / det
+    i11 = r[0, 0] / det
+    f[0, 0] = h[0, 0] * i00 + h[0, 1] * i10
+    f[0, 1] = h[0, 0] * i01 + h[0, 1] * i11
+    f[1, 0] = h[1, 0] * i00 + h[1, 1] * i10
+    f[1, 1] = h[1, 0] * i01 + h[1, 1] * i11
 
 
 @njit(cache=True)
@@ -315,10 +356,10 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, C
     """:func:`balldem.kernels.contact2d.disc_pairs_range` in the periodic cell: the
     branch vector reaches the image of j, d = x_j + h·k − x_i; the relative velocity
     gains the mean field L·d (velocities are fluctuations).  ``sums`` ≥ 1 (the cell
-    moves): ``csum`` receives the Love–Weber sums Σ d_a f_b of the elastic forces (for
-    the controller and the cell's work); 2 (some component's stress is held): also the
-    affine stiffness sums k_n a_n² + k_s a_t² per component (a_n = n·E_c·d,
-    a_t = t·E_c·d, ½ for xy) that :func:`cell_control` reads."""
+    moves): ``csum`` receives the Love–Weber sums Σ d ⊗ f of the elastic forces on the
+    second discs and the mean field's power Σ f·(L·d) on the whole forces (see
+    :func:`cell_control`); 2 (on the stiffness schedule): also the affine stiffness
+    sums k_n a_n² + k_s a_t² per component (a_n = n·E_c·d, a_t = t·E_c·d, ½ for xy)."""
     e_fric = 0.0
     e_damp = 0.0
     sxx = 0.0
@@ -328,6 +369,7 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, C
     kxx = 0.0
     kyy = 0.0
     kxy = 0.0
+    pw = 0.0
     for i in range(i0, i1):
         k0 = start[i]
         k1 = start[i + 1]
@@ -356,8 +398,10 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, C
                 pfs[k] = 0.0
                 pfn[k] = 0.0
                 continue
-            dvx = D[VX, j] - vxi + L[0, 0] * dx + L[0, 1] * dy
-            dvy = D[VY, j] - vyi + L[1, 0] * dx + L[1, 1] * dy
+            ax = L[0, 0] * dx + L[0, 1] * dy  # the mean field's relative velocity L·d
+            ay = L[1, 0] * dx + L[1, 1] * dy
+            dvx = D[VX, j] - vxi + ax
+            dvy = D[VY, j] - vyi + ay
             nx, ny, u, kn, ks, fn, fs, fx, fy, fst, ai, aj, de_fric, de_damp = pair_contact(
                 k, j, d2, dx, dy, rs, ri, rj, wi, ti, dvx, dvy, D, dtype, pfs, pfn, KN, KS, MU, COH, dt, beta,
                 track_energy)
@@ -371,13 +415,15 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, C
             fxi -= fx
             fyi -= fy
             mi -= ai * fst
-            if sums > 0:
-                ex = fn * nx - fs * ny
-                ey = fn * ny + fs * nx
-                sxx += dx * ex
-                sxy += dx * ey
-                syx += dy * ex
-                syy += dy * ey
+            # the Love–Weber sums d ⊗ f of the elastic force on j (as the measurements; the
+            # dashpots would make the control noisy), and the mean field's power on the whole force
+            ex = fn * nx - fs * ny
+            ey = fn * ny + fs * nx
+            sxx += dx * ex
+            sxy += dx * ey
+            syx += dy * ex
+            syy += dy * ey
+            pw += fx * ax + fy * ay
             if sums > 1:
                 kxx += (kn * nx * nx + ks * ny * ny) * dx * dx
                 kyy += (kn * ny * ny + ks * nx * nx) * dy * dy
@@ -387,14 +433,14 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, C
         out[0, i] += fxi
         out[1, i] += fyi
         out[2, i] += mi
-    if sums > 0:
-        csum[S_XX] += sxx
-        csum[S_XY] += sxy
-        csum[S_YX] += syx
-        csum[S_YY] += syy
-        csum[K_XX] += kxx
-        csum[K_YY] += kyy
-        csum[K_XY] += kxy
+    csum[S_XX] += sxx
+    csum[S_XY] += sxy
+    csum[S_YX] += syx
+    csum[S_YY] += syy
+    csum[K_XX] += kxx
+    csum[K_YY] += kyy
+    csum[K_XY] += kxy
+    csum[S_WORK] += pw
     if track_energy:
         energy[E_FRICTION] += e_fric
         energy[E_CONTACT_DAMPING] += e_damp

@@ -40,7 +40,9 @@ import numpy as np
 from numba import njit, prange
 
 from balldem.kernels.boundary2d import boundary_forces
-from balldem.kernels.cell2d import C_KXX, C_KYY, STIFFNESS_EVERY, STRESS, affine_since_build, cell_control, cell_pairs_range
+from balldem.kernels.cell2d import (
+    C_KXX, C_KYY, STIFFNESS_EVERY, STRESS, advance_cell, affine_since_build, cell_control, cell_pairs_range,
+)
 from balldem.kernels.contact2d import disc_pairs_range, disc_walls, rolling_pairs_range, rolling_walls
 from balldem.kernels.history2d import history_row
 from balldem.kernels.servo2d import servo_update
@@ -94,7 +96,7 @@ from balldem.kernels.layout import (
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy,
-                  energy, track_energy, xmin, xmax, ymin, ymax, periodic, Lc):
+                  energy, track_energy, xmin, xmax, ymin, ymax, periodic, Lc, Fc):
     """Central-difference update of discs i0 ≤ i < i1; returns the largest squared
     displacement since the last neighbour build, or −1 − i at a non-finite value of
     disc i (the update stops there), the energy terms, and the first disc whose new
@@ -151,10 +153,6 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
             yo = D[Y, i]
             x += (Lc[0, 0] * xo + Lc[0, 1] * yo) * dt
             y += (Lc[1, 0] * xo + Lc[1, 1] * yo) * dt
-            xr = D[X_REF, i]
-            yr = D[Y_REF, i]
-            D[X_REF, i] = xr + (Lc[0, 0] * xr + Lc[0, 1] * yr) * dt
-            D[Y_REF, i] = yr + (Lc[1, 0] * xr + Lc[1, 1] * yr) * dt
         D[X, i] = x
         D[Y, i] = y
         D[ROT, i] += nw * dt
@@ -165,8 +163,15 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
                 return -1.0 - i, e_glob, e_app, e_grav, outside
             if outside < 0:
                 outside = i
-        ddx = x - D[X_REF, i]
-        ddy = y - D[Y_REF, i]
+        if periodic:
+            # the reference position carried by the cell's deformation since the build, F·x_ref
+            xr = D[X_REF, i]
+            yr = D[Y_REF, i]
+            ddx = x - (Fc[0, 0] * xr + Fc[0, 1] * yr)
+            ddy = y - (Fc[1, 0] * xr + Fc[1, 1] * yr)
+        else:
+            ddx = x - D[X_REF, i]
+            ddy = y - D[Y_REF, i]
         dmax = max(dmax, ddx * ddx + ddy * ddy)
         if track_energy and im > 0.0:
             mx = 0.5 * (vx + nvx)
@@ -238,6 +243,8 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
     eg = np.zeros((nt, 3))
     nb = sides.shape[0]
     vold = np.zeros((nb, 2))
+    fcell = np.eye(2)  # the periodic cell's deformation since the last neighbour build, h·h_ref⁻¹
+    cell_area = 1.0
     # what the contact pass sums for the cell: 0 nothing (the cell is at rest), 1 its stress (for the
     # cell's work when it moves), 2 also the stiffnesses (a held stress needs them)
     cell_sums = 0
@@ -292,24 +299,27 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
         if materials.rolling and wall_contacts.disc.shape[0] > 0:
             rolling_walls(D, dtype, walls.type_index, WL, wall_contacts.disc, wall_contacts.wall, wall_contacts.fn,
                           wall_contacts.mr, materials.kr, KS, materials.mur, dt, F[0], energy[0], track_energy)
-        # the periodic cell's controller: L of the coming step from this cycle's stress
+        # the periodic cell's step (with the L its controller set at the end of the last cycle)
         if cell.active:
-            wcell = cell_control(cell, nt, dt, new_k)
-            guard[0] += wcell
-            if track_energy:
-                energy[0, E_CELL_WORK] += wcell
+            cell_area = advance_cell(cell, dt, fcell)
         # 3. motion of the discs
         for t in prange(nt):
             i0 = (t * n) // nt
             i1 = ((t + 1) * n) // nt
             r = _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, motion.local_damping, motion.gx, motion.gy,
                               energy[t], track_energy, motion.xmin, motion.xmax, motion.ymin, motion.ymax,
-                              cell.active, cell.vel)
+                              cell.active, cell.vel, fcell)
             dmax[t] = r[0]
             eg[t, 0] = r[1]
             eg[t, 1] = r[2]
             eg[t, 2] = r[3]
             outside[t] = r[4]
+        # the periodic cell's controller: this cycle's stress, the cell's work, L of the next step
+        if cell.active:
+            wcell = cell_control(cell, nt, dt, new_k, cell_area)
+            guard[0] += wcell
+            if track_energy:
+                energy[0, E_CELL_WORK] += wcell
         dm = 0.0
         for t in range(nt):
             if dmax[t] < 0.0:

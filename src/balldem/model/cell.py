@@ -63,6 +63,7 @@ class CellKernel(NamedTuple):
     active: bool
     h: np.ndarray  # (2, 2) cell matrix, columns the cell vectors (updated in the cycle)
     vel: np.ndarray  # (2, 2) the velocity gradient L of the last step
+    vel_next: np.ndarray  # (2, 2) L of the next step, set by the controller
     h_ref: np.ndarray  # (2, 2) h at the last neighbour build
     mode: np.ndarray  # (3,) int64 STRAIN_RATE or STRESS per component xx, yy, xy
     target: np.ndarray  # (3,) the strain rate (compression positive) or stress target
@@ -100,6 +101,7 @@ class PeriodicCell:
         self.h0 = self.h.copy()
         self.h_ref = self.h.copy()
         self.vel = np.zeros((2, 2))
+        self.vel_next = np.zeros((2, 2))
         self.mode = np.zeros(3, np.int64)
         self.target = np.zeros(3)
         self.gain = 0.5
@@ -156,6 +158,10 @@ class PeriodicCell:
         self.mode, self.target, self.gain, self.max_strain_rate = mode, target, gain, cap
         self.tolerance, self.window, self.stress_scale = tol, int(window), scale
         self.status[C_WITHIN] = 0.0
+        # the prescribed rates act from the next step; a held stress's rate from the next cycle's stress
+        for c, (a, b) in enumerate(((0, 0), (1, 1), (0, 1))):
+            rate = -target[c] if mode[c] == STRAIN_RATE else 0.0
+            self.vel_next[a, b] = self.vel_next[b, a] = rate
 
     def control(self):
         """The control as a dict: components with their mode and target, and the settings."""
@@ -235,7 +241,7 @@ class PeriodicCell:
         if self._sums is None or self._sums.shape[0] != threads:
             self._sums = np.zeros((threads, NSUMS))
         if not self.active:
-            return CellKernel(False, self.h, self.vel, self.h_ref, self.mode, self.target, 0.5, 0.0, 0.0, 0.0, 1.0,
+            return CellKernel(False, self.h, self.vel, self.vel_next, self.h_ref, self.mode, self.target, 0.5, 0.0, 0.0, 0.0, 1.0,
                               1.0, 0.0, 0, self._sums, self.status)
         cap = 0.0 if self.max_strain_rate is None else self.max_strain_rate
         speed = CAP_PER_STEP * rmin / dt if dt and rmin else 0.0
@@ -244,13 +250,13 @@ class PeriodicCell:
         held = self.mode == STRESS
         scale = self.stress_scale if self.stress_scale is not None else (
             float(np.abs(self.target[held]).max()) if held.any() else 1.0)
-        return CellKernel(True, self.h, self.vel, self.h_ref, self.mode, self.target, self.gain, cap, speed, floor,
+        return CellKernel(True, self.h, self.vel, self.vel_next, self.h_ref, self.mode, self.target, self.gain, cap, speed, floor,
                           self.tolerance, scale, self.reach, int(step0), self._sums, self.status)
 
     # ------------------------------------------------------------- state
     def state_arrays(self):
         return {"cell_h": self.h.copy(), "cell_h0": self.h0.copy(), "cell_h_ref": self.h_ref.copy(),
-                "cell_vel": self.vel.copy(), "cell_mode": self.mode.copy(), "cell_target": self.target.copy(),
+                "cell_vel": self.vel.copy(), "cell_vel_next": self.vel_next.copy(), "cell_mode": self.mode.copy(), "cell_target": self.target.copy(),
                 "cell_status": self.status.copy()}
 
     def state_meta(self):
@@ -264,7 +270,7 @@ class PeriodicCell:
 
         sc.mapping(meta, "cell")
         active = sc.boolean(sc.get(meta, "active", "cell"), "cell.active")
-        for key in ("cell_h", "cell_h0", "cell_h_ref", "cell_vel"):
+        for key in ("cell_h", "cell_h0", "cell_h_ref", "cell_vel", "cell_vel_next"):
             sc.array(arrays, key, np.float64, (2, 2))
         mode = sc.array(arrays, "cell_mode", np.int64, (3,))
         sc.in_range(mode, "cell_mode", 0, 2)
@@ -291,6 +297,7 @@ class PeriodicCell:
         c.active = bool(meta["active"])
         c.h, c.h0, c.h_ref = (np.array(arrays[k], float) for k in ("cell_h", "cell_h0", "cell_h_ref"))
         c.vel = np.array(arrays["cell_vel"], float)
+        c.vel_next = np.array(arrays["cell_vel_next"], float)
         c.mode = np.array(arrays["cell_mode"], np.int64)
         c.target = np.array(arrays["cell_target"], float)
         c.status = np.array(arrays["cell_status"], float)

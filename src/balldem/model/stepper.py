@@ -194,7 +194,10 @@ class Stepper:
                 f"the loading rate, or raise the stiffness")
         if status == L.TOO_FAST:
             D = d.D[:, :d.n]
-            k = int(np.argmax(np.hypot(D[L.X] - D[L.X_REF], D[L.Y] - D[L.Y_REF])))
+            ref = np.vstack([D[L.X_REF], D[L.Y_REF]])
+            if m.periodic:  # the reference positions move with the cell (kernels.cell2d.deformation_since_build)
+                ref = m.cell.h @ np.linalg.solve(m.cell.h_ref, ref)
+            k = int(np.argmax(np.hypot(D[L.X] - ref[0], D[L.Y] - ref[1])))
             raise InstabilityError(
                 f"the run went unstable at cycle {m.cycles}: disc {d.number(k)} moved more than the neighbour "
                 f"skin ({m.skin_length():.3g}) in one cycle (speed {math.hypot(D[L.VX, k], D[L.VY, k]):.3g}); "
