@@ -114,6 +114,10 @@ def test_figure_notes_for_fig_8_5_only():
     assert f"{100 * (1 - 2.4 / 3):.1f} % below 8.35's 3" in text
     assert f"{100 * (1 - 2.9 / rc):.1f} % below the finite-strain-corrected {rc:.3g}" in text
     assert f"{n['angle_affine']:.2f}°" in text and "interior branch vectors" in text
+    free = P.boundary_free(data.r.parameters, float(np.nanmax(n["axial"])))  # the same test without boundaries
+    assert f"The same test without boundaries (the lattice in a periodic cell" in text
+    assert f"peak {free.peak_stress_ratio:.4g}" in text and free.theory["friction"] == data.r.parameters["friction"]
+    assert abs(free.theory["difference_from_corrected"]) < 0.01  # 8.35 at its deformed angle (issue 12, point 2)
     assert P.figure_notes("8.5", data) == text  # by number
     assert P.figure_notes(SimpleNamespace(number="8.28", kind="comparison", tests=()), data) is None
     assert P.figure_notes("8.10", data) is None
@@ -129,6 +133,7 @@ def test_draw_theory_draws_the_three_ratios_theory_and_the_corrected_peak():
     assert any(lb.startswith("peak (8.35) = 3") for lb in labels)
     for short in ("DEM boundary", "DEM contacts", "DEM interior"):
         assert any(lb.startswith(short) for lb in labels), short
+    assert any(lb.startswith("the same test in a periodic cell") for lb in labels)
     star = [line for line in ax_r.lines if line.get_label().startswith("8.35 at the deformed contact angle")]
     n = P.theory_comparison(data.r.record, data.r.parameters)
     assert len(star) == 1 and star[0].get_ydata()[0] == pytest.approx(n["corrected"])
