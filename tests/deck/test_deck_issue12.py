@@ -289,7 +289,7 @@ PER = "START\n10 10 0 100 4\nheading\nPERIODIC\nRADIUS\n0.5 1\nDENSITY\n1.0 1\n"
     (PER + "GENERATE\nAREA 0.5 0.25 0.5 7 1\n", "<deck>:9: GENERATE: AREA: B (the largest radius) must be greater "
                                                 "than A (the smallest), got A = 0.5, B = 0.25"),
     (PER + "GENERATE\nAREA 0.25 0.5 2.5 7 1\n", "<deck>:9: GENERATE: AMOUNT must be a whole number of discs"),
-    (PER + "GENERATE\nPOISSON 0.25 0.5 20 7 1\n", "<deck>:10: GENERATE: DIST must be UNIFORM or AREA or LOGNORMAL, "
+    (PER + "GENERATE\nPOISSON 0.25 0.5 20 7 1\n", "<deck>:10: GENERATE: DIST must be UNIFORM or AREA or LOGNORMAL or GRADING, "
                                                   "got 'POISSON'"),
     (PER + "GENERATE\nAREA 0.25 0.5 200 7 1\n", "<deck>:9: GENERATE: cannot create 200 more disc(s): the limit "
                                                 "NBALL = 100"),
@@ -369,7 +369,9 @@ def test_periodic_biaxial_example_runs_shortened(tmp_path):
     last = cell[-1]
     f0 = 1 - float(consolidated["strain_yy_pct"]) / 100  # F_yy after the consolidation
     t = d.time - float(consolidated["time"])
-    assert float(last["strain_yy_pct"]) == pytest.approx(100 * (1 - f0 * math.exp(-1e-2 * t)), rel=1e-6)  # ε̇ = −L
+    # ε̇ = −L; the cell's step h ← h + L·h·Δt is exp(−ε̇t) to first order, F off by about ε̇²·t·Δt/2 (1.6e-8 here:
+    # the step follows the discs' radii as COMPACT grows them, Model.set_radii)
+    assert float(last["strain_yy_pct"]) == pytest.approx(100 * (1 - f0 * math.exp(-1e-2 * t)), rel=1e-5)
     assert float(last["stress_ratio"]) > 1.5 and abs(float(last["sigma_xx"]) - 1000.0) < 10.0
     a, b, c = rows(tmp_path / "run" / "fabric.csv")
     assert float(b["anisotropy"]) > float(a["anisotropy"])  # the normals turn toward the loading axis

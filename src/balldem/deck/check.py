@@ -283,7 +283,12 @@ class DeckCheck:
             from balldem.generate import LogNormal
 
             try:
-                rmin = LogNormal(v["A"], v["B"]).rmin if v["DIST"] == "LOGNORMAL" else v["A"]
+                if v["DIST"] == "GRADING":
+                    from balldem.deck.parser import grading_of
+
+                    rmin = grading_of(st).rmin
+                else:
+                    rmin = LogNormal(v["A"], v["B"]).rmin if v["DIST"] == "LOGNORMAL" else v["A"]
             except InputError as exc:
                 self.fail(st, f"DIST A B: {exc}")
             w = (v["XU"] - v["XL"]) if v["XL"] is not None else self.width

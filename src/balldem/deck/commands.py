@@ -142,6 +142,7 @@ class Command:
     counts: tuple[int, ...] = ()  # allowed numbers of values, when not every count in between is
     call: Call | None = None  # the API call the command is, when it is one (python is then derived from it)
     check: Callable | None = None  # check(values) -> why the values do not go together, or None
+    table: Callable | None = None  # table(values) -> (rows, column names) of a table on the lines after, or None
 
     def __post_init__(self):
         if self.call is not None:
@@ -216,7 +217,11 @@ def _window(v):
 
 _CELL_MODES = ("STRESS", "RATE")
 #: GENERATE's distributions: the word and the class of balldem.generate that it is
-_DISTRIBUTIONS = ("UNIFORM", "AREA", "LOGNORMAL")
+_DISTRIBUTIONS = ("UNIFORM", "AREA", "LOGNORMAL", "GRADING")
+#: the most rows of GENERATE GRADING's table
+GRADING_MAX_ROWS = 10_000
+#: GENERATE GRADING's table: one row a line
+GRADING_COLUMNS = ("SIZE", "PASSING")
 
 
 def _cell_values(v):
@@ -227,7 +232,20 @@ def _cell_values(v):
     return None
 
 
+def _grading_table(v):
+    """GENERATE GRADING: A rows of SIZE PASSING follow, one a line."""
+    if v.get("DIST") != "GRADING":
+        return None
+    return int(v["A"]), GRADING_COLUMNS
+
+
 def _generate_values(v):
+    if v["DIST"] == "GRADING":
+        if v["A"] != int(v["A"]) or not 2 <= v["A"] <= GRADING_MAX_ROWS:
+            return (f"GRADING: A (the number of rows of the table) must be a whole number from 2 to "
+                    f"{GRADING_MAX_ROWS}, got {v['A']!r}")
+        if v["B"] not in (1, 2):
+            return f"GRADING: B must be 1 (the table's sizes are radii) or 2 (diameters), got {v['B']!r}"
     if v["DIST"] in ("UNIFORM", "AREA") and not v["B"] > v["A"]:
         return f"{v['DIST']}: B (the largest radius) must be greater than A (the smallest), got A = {v['A']!r}, " \
                f"B = {v['B']!r}"
@@ -670,10 +688,12 @@ COMMANDS: tuple[Command, ...] = (
     Command(
         "GENERATE", "a polydisperse assembly placed at random without overlap",
         "none (issue 12; PFC's ball generate, random sequential addition)",
-        (_p("DIST", "word", "the radius distribution: UNIFORM (by radius), AREA (uniform by area fraction) "
-                            "or LOGNORMAL", _DISTRIBUTIONS),
-         _p("A", "real", "UNIFORM, AREA: the smallest radius; LOGNORMAL: the median radius", check="positive"),
-         _p("B", "real", "UNIFORM, AREA: the largest radius; LOGNORMAL: σ of ln r", check="positive"),
+        (_p("DIST", "word", "the radius distribution: UNIFORM (by radius), AREA (uniform by area fraction), "
+                            "LOGNORMAL, or GRADING (a grading curve: a table on the lines after)", _DISTRIBUTIONS),
+         _p("A", "real", "UNIFORM, AREA: the smallest radius; LOGNORMAL: the median radius; GRADING: the number "
+                         "of rows of the table (2 or more)", check="positive"),
+         _p("B", "real", "UNIFORM, AREA: the largest radius; LOGNORMAL: σ of ln r; GRADING: 1 if the table's "
+                         "sizes are radii, 2 if diameters (sieve sizes)", check="positive"),
          _p("AMOUNT", "real", "the number of discs (1 or more, a whole number) or, below 1, the solid "
                               "fraction Σπr²/area to fill", check="positive"),
          _p("ISEED", "int", "seed of the random number generator", check="min0"),
@@ -681,13 +701,21 @@ COMMANDS: tuple[Command, ...] = (
          _p("XL", "real", "region left (default: the whole working space or cell)"),
          _p("XU", "real", "region right"), _p("YL", "real", "region bottom"), _p("YU", "real", "region top"),
          _p("NTRY", "int", "tries of one disc before the placement gives up (default 10000)", check="min1")),
-        optional=5, counts=(6, 10, 11), check=_generate_values, extension=True,
+        optional=5, counts=(6, 10, 11), check=_generate_values, table=_grading_table, extension=True,
         doc="A balldem addition (BALL's AUTO stays as it was): radii drawn from the distribution — "
             "uniform by radius, uniform by area fraction (a straight grading curve: Voivret et al. 2007), "
-            "or lognormal truncated at its 0.1 % and 99.9 % quantiles — sorted largest first and placed at "
-            "uniformly random centres until each overlaps nothing, wholly inside the region XL ≤ x ≤ XU, "
-            "YL ≤ y ≤ YU (default the working space, in a periodic cell the cell), avoiding the discs that "
-            "exist.  AMOUNT discs are placed, or as many as fill the solid fraction AMOUNT of the region.  "
+            "lognormal truncated at its 0.1 % and 99.9 % quantiles, or a grading curve — sorted largest first "
+            "and placed at uniformly random centres until each overlaps nothing, wholly inside the region "
+            "XL ≤ x ≤ XU, YL ≤ y ≤ YU (default the working space), avoiding the discs that exist.  In a "
+            "periodic cell with no region the centres are uniform over the whole cell, discs cross its sides "
+            "and overlaps are tested against every periodic image, so the assembly has no gaps along the "
+            "sides; a region must lie inside the cell.  AMOUNT discs are placed, or as many as fill the solid "
+            "fraction AMOUNT of the region (of the cell).  "
+            "GRADING: the A lines after the values are the table, one row a line, `SIZE PASSING`: a size "
+            "(radius if B = 1, diameter if B = 2) and the percentage by mass (in 2-D by area) of the discs "
+            "smaller than it, sizes increasing strictly, the percentages not decreasing from 0 at the first "
+            "row to 100 at the last; between rows the curve is linear in the size "
+            "(`balldem.generate.Grading`).  "
             "The type needs a density and no discs yet: its radius becomes the smallest radius placed, each "
             "disc keeps its own radius and mass; do not give the type a RADIUS or DENSITY afterwards.  The "
             "same ISEED gives the same discs bit for bit (NumPy's PCG64).  Random placement jams near a "
@@ -695,9 +723,10 @@ COMMANDS: tuple[Command, ...] = (
             "SERVO and REACH).  If a disc finds no room in NTRY tries the run stops, having created "
             "nothing, with a message saying how many discs fitted.  See `balldem.generate` and "
             "docs/generate.md.",
-        example="GENERATE\nAREA 0.5 1.0 0.5 7 1",
+        example="GENERATE\nAREA 0.5 1.0 0.5 7 1\nGENERATE\nGRADING 4 2 0.45 7 2\n0.5 0.0\n0.8 20.0\n1.2 70.0\n2.0 100.0",
         python="balldem.generate.random_placement(model, UniformArea(A, B), n=AMOUNT or "
-               "solid_fraction=AMOUNT, seed=ISEED, type=ITYPE, box=(XL, YL, XU, YU), max_tries=NTRY)"),
+               "solid_fraction=AMOUNT, seed=ISEED, type=ITYPE, box=(XL, YL, XU, YU), max_tries=NTRY); "
+               "GRADING: Grading(sizes, passing, size='radius' (B = 1) or 'diameter' (B = 2), percent=True)"),
     Command(
         "COMPACT", "compact the assembly by radius expansion to a solid fraction or a mean stress",
         "none (issue 12; PFC's radius expansion, Potyondy & Cundall 2004)",

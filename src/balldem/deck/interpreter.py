@@ -699,10 +699,15 @@ class Interpreter:
             self.say("servo walls: " + ", ".join(f"{nm} {stress[nm]:.6g} (target {t:.6g})" for nm, t in zip(
                 m.servo.names, m.servo.target)))
 
-    def distribution(self, v):
-        """GENERATE's radius distribution (:mod:`balldem.generate.distributions`)."""
+    def distribution(self, v, st=None):
+        """GENERATE's radius distribution (:mod:`balldem.generate.distributions`); GRADING
+        from the statement's table (:func:`balldem.deck.parser.grading_of`)."""
         from balldem.generate import LogNormal, UniformArea, UniformRadius
 
+        if v["DIST"] == "GRADING":
+            from balldem.deck.parser import grading_of
+
+            return grading_of(st)
         return {"UNIFORM": UniformRadius, "AREA": UniformArea, "LOGNORMAL": LogNormal}[v["DIST"]](v["A"], v["B"])
 
     @staticmethod
@@ -735,7 +740,7 @@ class Interpreter:
                   "box": "XL XU YL YU", "distribution": "DIST A B", "rmin": "A", "rmax": "B", "median": "A",
                   "sigma": "B"}
         try:
-            dist = self.distribution(v)
+            dist = self.distribution(v, st)
             placed = random_placement(m, dist, **kw)
         except PlacementShortfall as exc:
             raise DeckError(

@@ -45,6 +45,8 @@ class Statement:
     values: dict = field(default_factory=dict)
     discs: list = field(default_factory=list)  # constrained-disc lists
     heading: str | None = None  # START
+    table: list = field(default_factory=list)  # rows of a table on the lines after (GENERATE GRADING)
+    table_line: int = 0  # the line of the table's first row
     last_line: int = 0
 
     @property
@@ -282,6 +284,9 @@ def _statement(reader, line, previous, count, ranges=True) -> Statement:
             why = cmd.check(st.values)
             if why is not None:
                 raise deck_error(line.where, f"{cmd.name}: {why}")
+        spec = cmd.table(st.values) if cmd.table is not None else None
+        if spec is not None:
+            _table(reader, st, *spec, ranges)
     elif cmd.form == "restart":
         if not values:  # the file name on the next line, as the reference shows it
             nxt = reader.peek_content()
@@ -336,7 +341,89 @@ def _statement(reader, line, previous, count, ranges=True) -> Statement:
             raise deck_error(line.where, "START: must be followed by a heading line")
         st.heading = heading.text.strip()
     st.last_line = max(line.number, values[-1][1].number) if values else line.number  # values come in order
+    if st.table:
+        st.last_line = max(st.last_line, st.table_line + len(st.table) - 1)
     return st
+
+
+def _table(reader, st, rows, columns, ranges=True):
+    """Read the ``rows`` lines of a table after a command's values, one row a line of
+    ``columns`` numbers (GENERATE GRADING), into ``st.table``; with ``ranges`` the
+    table is checked as the command's (``_check_table``)."""
+    cmd, line = st.command, st.line
+    what = f"{cmd.name}: {st.values.get('DIST', '')} expects {rows} rows of {' '.join(columns)} on the lines after"
+    last = None
+    for k in range(rows):
+        nxt = reader.peek_content()
+        if nxt is None:
+            raise deck_error(line.where, f"{what}, got {k} (end of deck)")
+        toks = nxt.tokens()
+        if not is_number(toks[0]):
+            other = C.lookup(toks[0])
+            found = f"the command {other.name}" if other is not None else f"the word {shown(toks[0])}"
+            raise deck_error(line.where, f"{what}, got {k} (line {nxt.number} is {found})")
+        if len(toks) != len(columns):
+            raise deck_error(nxt.where, f"{cmd.name}: table row {k + 1} must be {len(columns)} numbers "
+                                        f"{' '.join(columns)}, got {len(toks)} values")
+        reader.next_content()
+        row = []
+        for name, tok in zip(columns, toks):
+            try:
+                row.append(parse_real(tok))
+            except (ValueError, OverflowError):
+                raise deck_error(nxt.where, f"{cmd.name}: table row {k + 1}: {name} must be a real number, "
+                                            f"got {shown(tok)}") from None
+        if not st.table:
+            st.table_line = nxt.number
+        st.table.append(tuple(row))
+        last = nxt
+    if ranges:
+        why = _check_table(st)
+        if why is not None:
+            raise deck_error(line.where, f"{cmd.name}: {why}")
+    return last
+
+
+def _check_table(st):
+    """Why a command's table is refused (GENERATE GRADING: the grading curve's own
+    checks, :class:`balldem.generate.Grading`), or None."""
+    from balldem.errors import InputError
+
+    if st.name == "GENERATE":
+        rows = st.table
+        for k, (size, passing) in enumerate(rows):
+            where = f"row {k + 1} (line {st.table_line + k})"
+            if not size > 0 or size == float("inf"):
+                return f"GRADING table {where}: SIZE must be positive, got {size!r}"
+            if not 0.0 <= passing <= 100.0:
+                return f"GRADING table {where}: PASSING must be a percentage from 0 to 100, got {passing!r}"
+            if k and not size > rows[k - 1][0]:
+                return (f"GRADING table {where}: SIZE must increase strictly down the table, got {size!r} after "
+                        f"{rows[k - 1][0]!r}")
+            if k and passing < rows[k - 1][1]:
+                return (f"GRADING table {where}: PASSING must not decrease down the table (a cumulative curve), got "
+                        f"{passing!r} after {rows[k - 1][1]!r}")
+        if rows[0][1] != 0.0 or rows[-1][1] != 100.0:
+            return (f"GRADING table (lines {st.table_line} to {st.table_line + len(rows) - 1}): PASSING must run "
+                    f"from 0 at the first row to 100 at the last (the end points of the curve), got "
+                    f"{rows[0][1]!r} to {rows[-1][1]!r}")
+        try:
+            grading_of(st)
+        except InputError as exc:
+            what = {"sizes": "SIZE", "passing": "PASSING"}.get(exc.argument, exc.argument)
+            return (f"GRADING table (lines {st.table_line} to {st.table_line + len(st.table) - 1}): {what} "
+                    f"{exc.reason}" if exc.reason else f"GRADING table: {exc}")
+    return None
+
+
+def grading_of(st):
+    """GENERATE GRADING's distribution: :class:`balldem.generate.Grading` of its table
+    (percent passing; sizes radii for B = 1, diameters for B = 2)."""
+    from balldem.generate import Grading
+
+    sizes = [row[0] for row in st.table]
+    passing = [row[1] for row in st.table]
+    return Grading(sizes, passing, size="radius" if st.values["B"] == 1 else "diameter", percent=True)
 
 
 def parse_lines(lines, file: str = "<deck>", check: bool = True) -> Deck:
