@@ -10,7 +10,9 @@ as centres in an orthorhombic periodic box (issue 13, point 3).
   ``D′ = 1`` body-centred cubic);
 * :func:`fcc_lattice`, the face-centred cubic array in its cubic cell (side √2·D, 4
   spheres, 12 contacts along the face diagonals), the benchmark's scene;
-* :func:`simple_cubic_lattice`.
+* :func:`simple_cubic_lattice`;
+* :func:`cph_lattice`, close-packed hexagonal with the hexad (c) axis along z (the
+  orientation of Dantu's axisymmetric solution, thesis 3.30).
 """
 
 from __future__ import annotations
@@ -52,6 +54,17 @@ def simple_cubic_lattice(nx, ny, nz, spacing):
     if not (np.isfinite(s).all() and (s > 0).all()):
         raise InputError(argument="spacing", reason=f"must be positive, got {spacing!r}")
     return _lattice([(0, 0, 0)], s, nx, ny, nz)
+
+
+def cph_lattice(nx, ny, nz, spacing):
+    """Close-packed hexagonal array (ABAB layers normal to z) of nearest-neighbour
+    distance ``spacing`` = a: the orthorhombic cell a × √3·a × c, c = √(8/3)·a, holding
+    four spheres (layer A at (0, 0, 0), (½, ½, 0); layer B at (½, 1/6, ½), (0, 2/3, ½)
+    in cell fractions), each with six neighbours in its layer and three above and three
+    below at j₀ = arctan √2 from the layers: x, y, z, (lx, ly, lz)."""
+    a = real("spacing", spacing, positive=True)
+    basis = [(0, 0, 0), (0.5, 0.5, 0), (0.5, 1.0 / 6.0, 0.5), (0.0, 2.0 / 3.0, 0.5)]
+    return _lattice(basis, (a, np.sqrt(3.0) * a, np.sqrt(8.0 / 3.0) * a), nx, ny, nz)
 
 
 def body_centred_orthorhombic(l, m, n, nx, ny, nz, diameter=1.0):
