@@ -284,9 +284,7 @@ class DeckCheck:
 
             try:
                 if v["DIST"] == "GRADING":
-                    from balldem.deck.parser import grading_of
-
-                    rmin = grading_of(st).rmin
+                    rmin = C.grading_of(st).rmin
                 else:
                     rmin = LogNormal(v["A"], v["B"]).rmin if v["DIST"] == "LOGNORMAL" else v["A"]
             except InputError as exc:

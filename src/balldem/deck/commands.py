@@ -239,6 +239,16 @@ def _grading_table(v):
     return int(v["A"]), GRADING_COLUMNS
 
 
+def grading_of(st):
+    """GENERATE GRADING's distribution: :class:`balldem.generate.Grading` of the
+    statement's table (percent passing; sizes radii for B = 1, diameters for B = 2)."""
+    from balldem.generate import Grading
+
+    sizes = [row[0] for row in st.table]
+    passing = [row[1] for row in st.table]
+    return Grading(sizes, passing, size="radius" if st.values["B"] == 1 else "diameter", percent=True)
+
+
 def _generate_values(v):
     if v["DIST"] == "GRADING":
         if v["A"] != int(v["A"]) or not 2 <= v["A"] <= GRADING_MAX_ROWS:

@@ -701,11 +701,11 @@ class Interpreter:
 
     def distribution(self, v, st=None):
         """GENERATE's radius distribution (:mod:`balldem.generate.distributions`); GRADING
-        from the statement's table (:func:`balldem.deck.parser.grading_of`)."""
+        from the statement's table (:func:`balldem.deck.commands.grading_of`)."""
         from balldem.generate import LogNormal, UniformArea, UniformRadius
 
         if v["DIST"] == "GRADING":
-            from balldem.deck.parser import grading_of
+            from balldem.deck.commands import grading_of
 
             return grading_of(st)
         return {"UNIFORM": UniformRadius, "AREA": UniformArea, "LOGNORMAL": LogNormal}[v["DIST"]](v["A"], v["B"])

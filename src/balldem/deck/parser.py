@@ -408,22 +408,12 @@ def _check_table(st):
                     f"from 0 at the first row to 100 at the last (the end points of the curve), got "
                     f"{rows[0][1]!r} to {rows[-1][1]!r}")
         try:
-            grading_of(st)
+            C.grading_of(st)
         except InputError as exc:
             what = {"sizes": "SIZE", "passing": "PASSING"}.get(exc.argument, exc.argument)
             return (f"GRADING table (lines {st.table_line} to {st.table_line + len(st.table) - 1}): {what} "
                     f"{exc.reason}" if exc.reason else f"GRADING table: {exc}")
     return None
-
-
-def grading_of(st):
-    """GENERATE GRADING's distribution: :class:`balldem.generate.Grading` of its table
-    (percent passing; sizes radii for B = 1, diameters for B = 2)."""
-    from balldem.generate import Grading
-
-    sizes = [row[0] for row in st.table]
-    passing = [row[1] for row in st.table]
-    return Grading(sizes, passing, size="radius" if st.values["B"] == 1 else "diameter", percent=True)
 
 
 def parse_lines(lines, file: str = "<deck>", check: bool = True) -> Deck:

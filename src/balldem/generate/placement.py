@@ -4,7 +4,9 @@
 distribution, sorts them largest first and places each at uniformly random
 centres until one overlaps nothing (random sequential addition, RSA: Feder 1980,
 J. Theor. Biol. 87, 237; largest first as PFC's and YADE's generators do, since a
-large disc finds no room late), the disc lying wholly inside the box.  The hot
+large disc finds no room late), the disc lying wholly inside the box — or, in a
+periodic cell, anywhere in the cell, crossing its sides, its overlaps tested
+against every periodic image (:func:`place_periodic`).  The hot
 loop is :func:`balldem.kernels.placement2d.place_discs` (numba, a cell grid: O(1)
 per try for a bounded radius ratio); the random numbers are those of one NumPy
 generator seeded with ``seed`` (PCG64), radii first, then two per try, so the
@@ -198,7 +200,7 @@ def cell_box(h):
     return (float(corners[0].min()), float(corners[1].min()), float(corners[0].max()), float(corners[1].max()))
 
 
-def image_obstacles(obstacles, h, box):
+def image_obstacles(obstacles, h, box=None):
     """The discs ``obstacles`` (x, y, r) with their images through the periodic cell
     h (the 3 × 3 copies shifted by h·k, k ∈ {−1, 0, 1}²), as arrays: what a disc
     placed in ``box`` inside the cell must avoid.  The copies that reach nowhere near

@@ -1,5 +1,6 @@
-"""Random sequential placement of discs without overlap in a rectangle, over a cell
-grid (the hot loop of :func:`balldem.generate.placement.random_placement`).
+"""Random sequential placement of discs without overlap in a rectangle or through
+the images of a periodic cell, over a cell grid (the hot loops of
+:func:`balldem.generate.placement.random_placement`; the periodic ones at the end).
 
 Every disc tries uniformly random centres until one overlaps no disc placed
 before it (or given as an obstacle); the overlap test looks at the 3 × 3 cells
