@@ -39,7 +39,10 @@ fluctuations.  The contact stiffness is k_n = κ σ₀ D (``stiffness_ratio`` κ
 10⁴: overlaps of about 10⁻⁴ D, near-rigid spheres).
 
 Conventions: stresses are the Love–Weber stress over the cell volume (thesis 4.13),
-compression positive; ``stress_ratio`` is σ_zz/σ_xx; strains are engineering strains of
+compression positive; the peak is that of the principal stress ratio σ1/σ3 (the
+theory's quantity), which is σ_zz/σ_xx while the stress stays co-axial with the cell
+(the cell is kept orthorhombic, but a shear stress may develop: then σ1 tilts from z,
+``principal_tilt_deg``); ``stress_ratio`` is σ_zz/σ_xx; strains are engineering strains of
 the cell from the isotropic point, compression positive, in per cent; the strain-increment
 direction is the cell's increment between records, dε = −sym(h_{k+1} h_k⁻¹ − I),
 given as dε_xx/dε_zz, dε_yy/dε_zz and dε_v/dε_zz.
@@ -79,6 +82,8 @@ COLUMNS = {
     "szz": "σ_zz",
     "max_shear": "the largest abs of σ_xy, σ_xz, σ_yz",
     "stress_ratio": "σ_zz/σ_xx",
+    "principal_ratio": "σ1/σ3 of the principal stresses (= σ_zz/σ_xx while the stress is co-axial with the cell)",
+    "principal_tilt_deg": "angle between the major principal stress and z",
     "contacts": "sphere–sphere contacts carrying force",
     "lateral_contacts": "contacts whose normal is within 30° of the xy-plane and of x or y (the gaps T, U of ch. 4)",
     "sliding": "contacts at the Coulomb limit",
@@ -87,6 +92,7 @@ COLUMNS = {
     "deyy_dezz": "dε_yy/dε_zz",
     "dev_dezz": "dε_v/dε_zz (negative: dilatant)",
     "kinetic_energy": "kinetic energy of the fluctuations",
+    "spin": "the largest abs of a sphere's spin component (the theory's spheres do not rotate)",
 }
 RECORD_DTYPE = np.dtype([(name, "i8" if name in ("cycle", "contacts", "lateral_contacts", "sliding") else "f8")
                          for name in COLUMNS])
@@ -120,6 +126,7 @@ class ArrayParameters:
     max_consolidation_cycles: int = 200_000
     records: int = 400
     threads: int = 1
+    fix_spin: bool = False  # hold every sphere's spin at 0 (the theory's kinematics: no rotation)
 
     def resolved(self):
         p = self
@@ -218,7 +225,9 @@ def build(p: ArrayParameters):
     kn = p.stiffness_ratio * p.cell_stress * p.diameter
     m.set_type(1, radius=0.5 * p.diameter, density=p.density, normal_stiffness=kn,
                shear_stiffness=p.shear_ratio * kn, friction=p.friction)
-    m.create_spheres(x, y, z, 1)
+    numbers = m.create_spheres(x, y, z, 1)
+    if p.fix_spin:
+        m.fix(numbers, spin=True)
     m.fraction = p.fraction
     m.set_local_damping(p.local_damping)
     s0 = p.cell_stress
@@ -256,9 +265,17 @@ def _row(m, cycle, h_prev):
     return (cycle, 100 * st["zz"], 100 * st["xx"], 100 * st["yy"], 100 * st["volumetric"], s[0, 0], s[1, 1],
             s[2, 2], float(max(abs(0.5 * (s[0, 1] + s[1, 0])), abs(0.5 * (s[0, 2] + s[2, 0])),
                                abs(0.5 * (s[1, 2] + s[2, 1])))),
-            s[2, 2] / s[0, 0] if s[0, 0] else float("nan"), int(c.size), int(lateral.sum()), int(sl.sum()),
+            s[2, 2] / s[0, 0] if s[0, 0] else float("nan"), *_principal(s), int(c.size), int(lateral.sum()), int(sl.sum()),
             float(sl[inclined].mean()) if inclined.any() and (m.types.get(1).friction or 0) > 0 else float("nan"),
-            ratio(de[0, 0]), ratio(de[1, 1]), ratio(np.trace(de)), measure.kinetic_energy(m))
+            ratio(de[0, 0]), ratio(de[1, 1]), ratio(np.trace(de)), measure.kinetic_energy(m),
+            float(max(np.abs(m.spheres[k]).max() for k in ("wx", "wy", "wz"))))
+
+
+def _principal(s):
+    """σ1/σ3 of the symmetric part of ``s`` and the tilt of σ1 from z (degrees)."""
+    w, v = np.linalg.eigh(0.5 * (s + s.T))
+    ratio = w[-1] / w[0] if w[0] > 0 else float("inf")
+    return float(ratio), float(np.degrees(np.arccos(min(1.0, abs(v[2, -1])))))
 
 
 def _cosines(m):
@@ -353,6 +370,7 @@ def _run(p, keep_model):
     rate = p.strain_rate if p.strain_rate is not None else (
         p.inertial_number / (p.diameter * math.sqrt(p.density / s0)))
     m.reset_cell_strain()
+    consolidated = _cosines(m)
     if p.loading == "axisymmetric":
         m.set_cell_control(stress={"xx": s0, "yy": s0}, strain_rate={"zz": rate}, tolerance=p.tolerance,
                            window=p.window)
@@ -371,11 +389,11 @@ def _run(p, keep_model):
         done += k
         rows.append(_row(m, done, h_prev))
         h_prev = m.cell_matrix
-        if rows[-1][9] > best[0]:
-            best = (rows[-1][9], _cosines(m), _mean_abs_nz(m))
+        if rows[-1][10] > best[0]:
+            best = (rows[-1][10], _cosines(m), _mean_abs_nz(m))
     record = np.array(rows, RECORD_DTYPE)
-    kp = int(np.nanargmax(record["stress_ratio"]))
-    peak = float(record["stress_ratio"][kp])
+    kp = int(np.nanargmax(record["principal_ratio"]))
+    peak = float(record["principal_ratio"][kp])
     mu = p.friction
     th = theory_values(p.packing, p.loading, mu, p.dprime)
     l, mm, n = best[1]
@@ -387,6 +405,8 @@ def _run(p, keep_model):
         "corrected": corrected, "cosines_at_peak": {"l": l, "m": mm, "n": n},
         "difference_from_corrected": peak / corrected - 1.0 if math.isfinite(corrected) else float("nan"),
         "peak_is_last_record": kp == len(record) - 1,
+        "dem_peak_szz_over_sxx": float(np.nanmax(record["stress_ratio"])),
+        "principal_tilt_deg_at_peak": float(record["principal_tilt_deg"][kp]),
     })
     after = min(kp + max(1, len(record) // 50), len(record) - 1)
     # the theory's strain-increment direction (4.10) at the undeformed geometry
@@ -408,7 +428,16 @@ def _run(p, keep_model):
         "flow_after_peak": {k: float(record[k][after]) for k in ("dexx_dezz", "deyy_dezz", "dev_dezz")},
         "flow_theory": flow, "max_shear_over_s0": float(record["max_shear"].max() / s0),
         "cells": list(cells), "spheres": int(m.n),
+        "spin_at_peak_times_d_over_rate": float(record["spin"][kp] * p.diameter / max(rate, 1e-300)),
+        "cosines_after_consolidation": {"l": consolidated[0], "m": consolidated[1], "n": consolidated[2]},
     }
+    if p.packing in ("fcc", "bcc", "bct"):
+        from balldem.theory.orthorhombic import bct_cosines
+
+        built = np.array([float(v) for v in bct_cosines(p.dprime_used)])
+        # the array held its shape under the isotropic stress (a frictionless bct of D′ ≠ 1, 2 does not:
+        # its yield ratio l²/n² ≠ 1, so it moves towards D′ = 1)
+        mech["shape_held_in_consolidation"] = bool(np.abs(np.array(consolidated) - built).max() < 1e-3)
     res = ArrayResult(parameters=asdict(p), record=record, peak_stress_ratio=peak,
                       peak_axial_strain_pct=float(record["axial_strain_pct"][kp]),
                       consolidation_cycles=consolidation_cycles, strain_rate=rate, seconds=0.0, theory=th,
