@@ -368,10 +368,12 @@ def test_periodic_biaxial_example_runs_shortened(tmp_path):
     assert abs(float(consolidated["sigma_xx"]) - 1000.0) <= 1.0 and abs(float(consolidated["sigma_yy"]) - 1000.0) <= 1.0
     last = cell[-1]
     f0 = 1 - float(consolidated["strain_yy_pct"]) / 100  # F_yy after the consolidation
+    steps = int(last["cycle"]) - int(consolidated["cycle"])
+    # ε̇ = −L: each step multiplies h_yy by (1 − ε̇Δt) exactly (h ← h + L·h·Δt, kernels.cell2d.advance_cell), which
+    # is exp(−ε̇t) to first order
+    assert float(last["strain_yy_pct"]) == pytest.approx(100 * (1 - f0 * (1 - 1e-2 * d.timestep) ** steps), rel=1e-9)
     t = d.time - float(consolidated["time"])
-    # ε̇ = −L; the cell's step h ← h + L·h·Δt is exp(−ε̇t) to first order, F off by about ε̇²·t·Δt/2 (1.6e-8 here:
-    # the step follows the discs' radii as COMPACT grows them, Model.set_radii)
-    assert float(last["strain_yy_pct"]) == pytest.approx(100 * (1 - f0 * math.exp(-1e-2 * t)), rel=1e-5)
+    assert float(last["strain_yy_pct"]) == pytest.approx(100 * (1 - f0 * math.exp(-1e-2 * t)), rel=1e-4)
     assert float(last["stress_ratio"]) > 1.5 and abs(float(last["sigma_xx"]) - 1000.0) < 10.0
     a, b, c = rows(tmp_path / "run" / "fabric.csv")
     assert float(b["anisotropy"]) > float(a["anisotropy"])  # the normals turn toward the loading axis
