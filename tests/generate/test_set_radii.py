@@ -122,3 +122,17 @@ def test_generate_places_with_it():
     rmin = float(p.r.min())
     assert m.timestep == pytest.approx(0.25 * critical(1.5, rmin, 1e6), rel=1e-14)
     assert np.array_equal(m.discs["radius"], p.r)
+
+
+def test_a_new_density_keeps_each_disc_its_own_radius():
+    """set_type(density=...) after set_radii: each disc the mass ρπr² of its own radius."""
+    m = balldem.Model(20, 20)
+    m.set_type(1, radius=1.0, density=2.0, normal_stiffness=1e6, shear_stiffness=1e6)
+    m.create_discs(np.array([3.0, 8.0, 14.0]), np.array([5.0, 5.0, 5.0]), 1)
+    m.set_radii([1, 2], [0.5, 1.5])
+    m.set_type(1, density=3.0)
+    d = m.discs
+    np.testing.assert_allclose(d["radius"], [0.5, 1.5, 1.0])
+    np.testing.assert_allclose(d["mass"], 3.0 * np.pi * np.array([0.5, 1.5, 1.0]) ** 2, rtol=1e-15)
+    m.set_type(1, radius=1.2)  # a new type radius: every disc of the type has it again
+    np.testing.assert_allclose(m.discs["mass"], 3.0 * np.pi * 1.2 ** 2, rtol=1e-15)

@@ -218,13 +218,23 @@ class Model:
         self._timestep = None
 
     def _refresh_mass(self, mask):
+        """Masses from the types' densities: a disc with its type's radius gets the type's
+        mass; a disc with a radius of its own (:meth:`set_radii`) keeps its radius and
+        gets ρπr² of it (the formula of set_radii)."""
         d = self.state.discs
         numbers = d.type_number[:d.n]
+        radius = d.radius
         for number in np.unique(numbers[mask]):
             t = self.types.get(number)
             if t.density is None or t.radius is None:
                 continue
-            d.set_mass(mask & (numbers == number), *self.types.mass_and_inertia(number))
+            sel = mask & (numbers == number)
+            own = sel & (radius != t.radius)
+            d.set_mass(sel & ~own, *self.types.mass_and_inertia(number))
+            if own.any():
+                r = radius[own]
+                mass = t.density * np.pi * r * r
+                d.set_radii(np.nonzero(own)[0], r, mass, 0.5 * mass * r * r)
 
     # ------------------------------------------------------------------ discs
     @_edits
@@ -279,8 +289,8 @@ class Model:
         critical step of the smallest disc after the call.  The neighbour lists are
         rebuilt at the next cycle and the energy guard takes a new reference.  The
         radii and masses are part of the checkpoint.  A later ``set_type`` of the
-        type's radius gives every disc of the type that one radius again (and of its
-        density, the type's one mass).  Everything is checked before anything
+        type's radius gives every disc of the type that one radius again; of its
+        density, each disc the mass of its own radius.  Everything is checked before anything
         changes: a bad argument raises :class:`InputError` naming it.
         """
         d = self.state.discs
