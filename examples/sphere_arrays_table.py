@@ -43,6 +43,8 @@ def run(quick=False):
                 note.append("no peak to 0.5 %: rises elastically")
             if me.get("shape_held_in_consolidation") is False:
                 note.append("array changed shape in consolidation")
+            if me["max_shear_over_s0"] > 0.01:
+                note.append(f"shear stress up to {me['max_shear_over_s0']:.2f} σ₀")
             if me["lateral_contacts_before"] and not me["lateral_contacts_after_peak"]:
                 note.append("lateral contacts open")
             elif me["lateral_contacts_before"]:
@@ -63,8 +65,11 @@ def run(quick=False):
             others = ", ".join(f"{k} {fmt(v)}" for k, v in th.items()
                                if k not in ("exact", "exact_name", "friction", "dem_peak", "difference_from_exact",
                                             "corrected", "cosines_at_peak", "difference_from_corrected",
-                                            "peak_is_last_record") and isinstance(v, float))
+                                            "peak_is_last_record", "dem_peak_szz_over_sxx",
+                                            "principal_tilt_deg_at_peak")
+                               and isinstance(v, float))
             row = {"array": name, "loading": loading, "mu": mu, "dem": r.peak_stress_ratio,
+                   "szz_sxx": th["dem_peak_szz_over_sxx"],
                    "at_strain_pct": r.peak_axial_strain_pct, "theory": th["exact"], "theory_name": th["exact_name"],
                    "diff_raw": th["difference_from_exact"], "corrected": th["corrected"],
                    "diff_corrected": th["difference_from_corrected"], "half_rate": r.rate_check["relative_change"],
@@ -75,14 +80,16 @@ def run(quick=False):
 
 
 def table(rows):
-    out = ["| array | loading | μ | DEM peak σzz/σxx | at εzz (%) | theory (eq.) | DEM − theory | theory at the "
+    out = ["| array | loading | μ | DEM peak σ1/σ3 | its σzz/σxx peak | at εzz (%) | theory (eq.) | DEM − theory | theory at the "
            "deformed geometry | DEM − corrected | half rate | dεxx/dεzz / dεyy/dεzz after the peak (theory 4.10) | "
            "other solutions | mechanism |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         pct = lambda v: "—" if not math.isfinite(v) else f"{100 * v:+.3f} %"  # noqa: E731
-        out.append(f"| {r['array']} | {r['loading']} | {r['mu']:g} | {r['dem']:.4f} | {r['at_strain_pct']:.3f} | "
-                   f"{fmt(r['theory'])} ({r['theory_name']}) | {pct(r['diff_raw'])} | {fmt(r['corrected'])} | "
+        raw = pct(r["diff_raw"]) if math.isfinite(r["theory"]) else "—"
+        out.append(f"| {r['array']} | {r['loading']} | {r['mu']:g} | {r['dem']:.4f} | {r['szz_sxx']:.4f} | "
+                   f"{r['at_strain_pct']:.3f} | "
+                   f"{fmt(r['theory'])} ({r['theory_name']}) | {raw} | {fmt(r['corrected'])} | "
                    f"{pct(r['diff_corrected'])} | {pct(r['half_rate'])} | {r['flow']} | {r['others']} | "
                    f"{r['note']} |")
     return "\n".join(out)
@@ -98,10 +105,10 @@ def main(argv=None):
     print(text)
     if not args.no_write:
         doc = DOC.read_text()
-        new = re.sub(r"(<!-- table: start -->\n).*?(\n<!-- table: end -->)", lambda m: m.group(1) + text + m.group(2),
-                     doc, flags=re.S)
-        if new == doc and "<!-- table: start -->" not in doc:
+        if "<!-- table: start -->" not in doc or "<!-- table: end -->" not in doc:
             sys.exit(f"{DOC} has no table markers")
+        new = re.sub(r"<!-- table: start -->.*?<!-- table: end -->",
+                     lambda m: "<!-- table: start -->\n" + text + "\n<!-- table: end -->", doc, flags=re.S)
         DOC.write_text(new)
 
 

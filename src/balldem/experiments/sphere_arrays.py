@@ -33,7 +33,13 @@ positive, the cell's true rate) with
 * ``"axisymmetric"``: σ_xx = σ_yy = σ₀ held;
 * ``"plane-strain"``: σ_xx = σ₀ held, ε̇_yy = 0;
 
-the shears at strain rate 0 (the cell stays orthorhombic).  The rate follows from the
+the shears xz, yz at strain rate 0 (rigid platens), and σ_xy = 0 held in axisymmetric
+compression (``lateral_shear="stress"``: a membrane-like lateral boundary, so that σ_xx,
+σ_yy stay principal; the cell may shear in the xy-plane) or ε̇_xy = 0 in plane strain
+(``lateral_shear="strain"``: rigid plates normal to y; the cell stays orthorhombic).  With ε̇_xy = 0 the cph array develops
+a lateral shear stress σ_xy of up to 0.3 σ₀ at μ = 0.2–0.3 through a spin mode, and
+σ1/σ3 then exceeds Dantu's 3.30 by 11–18 % (σ_zz/σ_xx stays at it): the axisymmetric
+test needs the membrane.  The rate follows from the
 inertial number I = ε̇·D·√(ρ/σ₀) (default 10⁻⁴); local damping 0.7 damps the
 fluctuations.  The contact stiffness is k_n = κ σ₀ D (``stiffness_ratio`` κ, default
 10⁴: overlaps of about 10⁻⁴ D, near-rigid spheres).
@@ -82,8 +88,9 @@ COLUMNS = {
     "szz": "σ_zz",
     "max_shear": "the largest abs of σ_xy, σ_xz, σ_yz",
     "stress_ratio": "σ_zz/σ_xx",
-    "principal_ratio": "σ1/σ3 of the principal stresses (= σ_zz/σ_xx while the stress is co-axial with the cell)",
-    "principal_tilt_deg": "angle between the major principal stress and z",
+    "principal_ratio": "the principal stress nearest z over the smallest other one: σ1/σ3 (= σ_zz/σ_xx while "
+                       "the stress is co-axial with the cell)",
+    "principal_tilt_deg": "angle between that principal axis and z",
     "contacts": "sphere–sphere contacts carrying force",
     "lateral_contacts": "contacts whose normal is within 30° of the xy-plane and of x or y (the gaps T, U of ch. 4)",
     "sliding": "contacts at the Coulomb limit",
@@ -127,6 +134,9 @@ class ArrayParameters:
     records: int = 400
     threads: int = 1
     fix_spin: bool = False  # hold every sphere's spin at 0 (the theory's kinematics: no rotation)
+    # "stress": σxy = 0 held (a membrane: σ2, σ3 principal); "strain": ε̇xy = 0 (rigid sides); None: "stress"
+    # in axisymmetric compression, "strain" in plane strain
+    lateral_shear: str | None = None
 
     def resolved(self):
         p = self
@@ -158,6 +168,10 @@ class ArrayParameters:
                              f"{p.packing!r})")
         if p.strain_rate is not None and not p.strain_rate > 0:
             raise InputError(argument="strain_rate", reason=f"must be positive, got {p.strain_rate!r}")
+        if p.lateral_shear is None:
+            p = replace(p, lateral_shear="stress" if p.loading == "axisymmetric" else "strain")
+        if p.lateral_shear not in ("strain", "stress"):
+            raise InputError(argument="lateral_shear", reason=f"must be 'strain' or 'stress', got {p.lateral_shear!r}")
         if not 0 <= p.local_damping < 1:
             raise InputError(argument="local_damping", reason=f"must be in [0, 1), got {p.local_damping!r}")
         if not p.max_axial_strain < 50:
@@ -272,10 +286,15 @@ def _row(m, cycle, h_prev):
 
 
 def _principal(s):
-    """σ1/σ3 of the symmetric part of ``s`` and the tilt of σ1 from z (degrees)."""
+    """The principal ratio of the axial loading and the tilt of its axis from z (degrees):
+    the principal stress whose axis is nearest z over the smallest of the other two (σ1/σ3
+    while the axial stress is the major one; below 1 once the array has softened past
+    the isotropic state)."""
     w, v = np.linalg.eigh(0.5 * (s + s.T))
-    ratio = w[-1] / w[0] if w[0] > 0 else float("inf")
-    return float(ratio), float(np.degrees(np.arccos(min(1.0, abs(v[2, -1])))))
+    k = int(np.argmax(np.abs(v[2, :])))
+    lateral = min(w[q] for q in range(3) if q != k)
+    ratio = w[k] / lateral if lateral > 0 else float("inf")
+    return float(ratio), float(np.degrees(np.arccos(min(1.0, abs(v[2, k])))))
 
 
 def _cosines(m):
@@ -371,12 +390,11 @@ def _run(p, keep_model):
         p.inertial_number / (p.diameter * math.sqrt(p.density / s0)))
     m.reset_cell_strain()
     consolidated = _cosines(m)
-    if p.loading == "axisymmetric":
-        m.set_cell_control(stress={"xx": s0, "yy": s0}, strain_rate={"zz": rate}, tolerance=p.tolerance,
-                           window=p.window)
-    else:
-        m.set_cell_control(stress={"xx": s0}, strain_rate={"zz": rate, "yy": 0.0}, tolerance=p.tolerance,
-                           window=p.window)
+    held = {"xx": s0, "yy": s0} if p.loading == "axisymmetric" else {"xx": s0}
+    if p.lateral_shear == "stress":
+        held["xy"] = 0.0
+    rates = {"zz": rate} if p.loading == "axisymmetric" else {"zz": rate, "yy": 0.0}
+    m.set_cell_control(stress=held, strain_rate=rates, tolerance=p.tolerance, window=p.window, stress_scale=s0)
     total = int(math.ceil(-math.log(1.0 - p.max_axial_strain / 100.0) / (rate * m.timestep)))
     every = max(1, total // p.records)
     h_prev = m.cell_matrix
