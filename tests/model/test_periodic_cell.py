@@ -167,6 +167,9 @@ def test_bad_input_is_refused_by_name():
         m.define_wall("W", 1, 1, 0, 1, 1)
     with pytest.raises(InputError, match="gravity"):
         m.gravity = (0.0, -9.81)
+    with pytest.raises(InputError, match="applied forces"):
+        m.apply_force(1, fx=1.0)
+    m.apply_force(1, moment=1.0)  # a moment does no work through the wrapping
     with pytest.raises(InputError, match="component"):
         m.set_cell_control(stress={"zz": 1.0})
     with pytest.raises(InputError, match="both"):

@@ -428,6 +428,11 @@ class Model:
         d = self.state.discs
         i = d.slot_of(disc)
         fx, fy, moment = real("fx", fx), real("fy", fy), real("moment", moment)
+        if self.periodic and (fx or fy):
+            # the work of a constant force is counted from positions (the energy guard, Δ(Σ F·x)),
+            # and a disc wrapped across the cell's side would count the cell's length in it
+            raise InputError(argument="fx", reason="a periodic cell takes no applied forces (moments it does): "
+                             "its discs are wrapped across its sides, which the work of a force would see")
         d.D[L.APPLIED_FX, i] = fx
         d.D[L.APPLIED_FY, i] = fy
         d.D[L.APPLIED_MOMENT, i] = moment
