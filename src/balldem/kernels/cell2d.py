@@ -36,10 +36,15 @@ STRAIN_RATE, STRESS = 0, 1
 S_XX, S_XY, S_YX, S_YY, K_XX, K_YY, K_XY, S_WORK = range(8)
 NSUMS = 8
 #: the cell's status vector: consecutive cycles within tolerance, then the
-#: last measured stress (xx, xy, yx, yy over det h) and stiffnesses (xx, yy, xy)
-C_WITHIN, C_SXX, C_SXY, C_SYX, C_SYY, C_KXX, C_KYY, C_KXY = range(8)
-NSTATUS = 8
-#: the affine stiffness of the controller's gain is summed every this many steps
+#: last measured stress (xx, xy, yx, yy over det h), stiffnesses (xx, yy, xy) and the
+#: integral terms of the held components' rates (xx, yy, xy)
+C_WITHIN, C_SXX, C_SXY, C_SYX, C_SYY, C_KXX, C_KYY, C_KXY, C_IXX, C_IYY, C_IXY = range(11)
+NSTATUS = 11
+#: the controller acts (and the contact pass sums the cell's stress) every this many steps ...
+CONTROL_EVERY = 4
+#: the integral gain of the controller, a fraction of its proportional gain per control step
+INTEGRAL_GAIN = 0.1
+#: ... and sums the affine stiffness of its gain every this many
 STIFFNESS_EVERY = 16
 
 
@@ -225,10 +230,12 @@ def advance_cell(cell, dt, f):
 
 
 @njit(cache=True)
-def cell_control(cell, nt, dt, new_stiffness, area):
-    """The mixed controller (after the motion): reads this cycle's stress from the
-    per-thread sums, returns the work the cell did on the discs in this step, and sets
-    the velocity gradient of the next step (``vel_next``) component by component.
+def cell_control(cell, nt, dt, sample, new_stiffness, area):
+    """The mixed controller (after the motion): returns the work the cell did on the
+    discs in this step and, on its control steps (``sample``: every
+    :data:`CONTROL_EVERY` steps, counted from the model's first step), reads the
+    stress from the per-thread sums and sets the velocity gradient of the next steps
+    (``vel_next``) component by component.
 
     The stress is the Love–Weber sum Σ_c d ⊗ f (thesis eq. 4.13) of this cycle's
     elastic contact forces over the cell area ``area`` (det h of this cycle), summed
@@ -241,16 +248,22 @@ def cell_control(cell, nt, dt, new_stiffness, area):
 
     * strain rate prescribed: L_c = −ε̇_c (compression positive, ε_xy tensorial and
       L symmetric, so the cell does not spin);
-    * stress held: L_c = g·(σ_c − σ*_c)/(K_c Δt), ``abs(L_c)`` ≤ the cap, with K_c the
+    * stress held: L_c = g·(σ_c − σ*_c)/(K_c M Δt), ``abs(L_c)`` ≤ the cap, with K_c the
       affine stiffness of the contacts for that component, (1/A) Σ (k_n a_n² + k_s a_t²),
-      a_n = n·E_c·d, a_t = t·E_c·d (E_c the unit strain of the component): the strain
-      that removes the error if the discs followed the cell affinely, times the
-      gain g < 1.  The stress answers an affine step at once (every disc moves
-      with the cell) and the non-affine relaxation only softens it; the rate set from
-      this cycle's stress acts in the next step, so the error follows
-      e₊₁ = e − g·e₋₁ at worst, which decays for every 0 < g < 1 (the servo walls'
-      argument, :mod:`balldem.model.servo`); K = 0 (no contact) compresses or
-      extends at the cap.  (The derivation of PFC's servo gain, here per component
+      a_n = n·E_c·d, a_t = t·E_c·d (E_c the unit strain of the component): over the
+      M = :data:`CONTROL_EVERY` steps it acts, the strain that removes the error if
+      the discs followed the cell affinely, times the gain g < 1.  The stress answers
+      an affine step at once (every disc moves with the cell) and the non-affine
+      relaxation only softens it; the rate set from one control step's stress acts
+      until the next, whose stress has seen M − 1 of its steps, so the error follows
+      e₊₁ = e − g(1 − 1/M)e − (g/M)e₋₁ at worst, which decays for every 0 < g < 1 (the
+      servo walls' argument, :mod:`balldem.model.servo`); K = 0 (no contact)
+      compresses or extends at the cap.  An integral term, :data:`INTEGRAL_GAIN` of
+      the proportional one added up over the control steps, supplies the rate that a
+      steady loading needs (a held side following the dilatancy of a prescribed one),
+      so that no steady error is needed to make it (a proportional-integral control
+      in velocity form; bounded by the cap).  Summing the stress only on the control
+      steps saves about a tenth of a step (docs/performance.md).  (The derivation of PFC's servo gain, here per component
       of the cell; YADE's PeriTriaxController uses the same stiffness estimate.)
 
     K is summed every :data:`STIFFNESS_EVERY` steps (``new_stiffness``; counted from
@@ -258,7 +271,6 @@ def cell_control(cell, nt, dt, new_stiffness, area):
     between: it only sets the gain.
     """
     h = cell.h
-    L = cell.vel
     nxt = cell.vel_next
     sums = cell.sums
     st = cell.status
@@ -267,6 +279,9 @@ def cell_control(cell, nt, dt, new_stiffness, area):
         for q in range(NSUMS):
             acc[q] += sums[t, q]
             sums[t, q] = 0.0
+    work = -acc[S_WORK] * dt
+    if not sample:
+        return work
     sxx = acc[S_XX] / area
     syy = acc[S_YY] / area
     sxy = 0.5 * (acc[S_XY] + acc[S_YX]) / area
@@ -278,7 +293,6 @@ def cell_control(cell, nt, dt, new_stiffness, area):
         st[C_KXX] = acc[K_XX] / area
         st[C_KYY] = acc[K_YY] / area
         st[C_KXY] = acc[K_XY] / area
-    work = -acc[S_WORK] * dt
     cap = cell.max_rate
     if cap == 0.0:
         # the default cap, from the present cell (a function of the state alone, so that
@@ -297,7 +311,12 @@ def cell_control(cell, nt, dt, new_stiffness, area):
             within = False
         k = st[C_KXX + c]
         if k > 0.0:
-            r = cell.gain * err / (k * dt)
+            p = cell.gain * err / (k * dt * CONTROL_EVERY)
+            # the integral term: the rate a steady loading needs (the dilatancy a held side follows),
+            # so that the proportional term need not keep an error to make it; bounded by the cap
+            i = min(max(st[C_IXX + c] + INTEGRAL_GAIN * p, -cap), cap)
+            st[C_IXX + c] = i
+            r = p + i
         else:
             r = cap if err > 0.0 else -cap
         if r > cap:
@@ -305,7 +324,7 @@ def cell_control(cell, nt, dt, new_stiffness, area):
         elif r < -cap:
             r = -cap
         rates[c] = r
-    st[C_WITHIN] = st[C_WITHIN] + 1.0 if within else 0.0
+    st[C_WITHIN] = st[C_WITHIN] + CONTROL_EVERY if within else 0.0
     nxt[0, 0] = rates[0]
     nxt[1, 1] = rates[1]
     nxt[0, 1] = rates[2]
@@ -355,11 +374,12 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, C
                      track_energy, overlap_limit, bad, h, L, csum, sums):
     """:func:`balldem.kernels.contact2d.disc_pairs_range` in the periodic cell: the
     branch vector reaches the image of j, d = x_j + h·k − x_i; the relative velocity
-    gains the mean field L·d (velocities are fluctuations).  ``sums`` ≥ 1 (the cell
-    moves): ``csum`` receives the Love–Weber sums Σ d ⊗ f of the elastic forces on the
-    second discs and the mean field's power Σ f·(L·d) on the whole forces (see
-    :func:`cell_control`); 2 (on the stiffness schedule): also the affine stiffness
-    sums k_n a_n² + k_s a_t² per component (a_n = n·E_c·d, a_t = t·E_c·d, ½ for xy)."""
+    gains the mean field L·d (velocities are fluctuations).  ``csum`` receives the
+    mean field's power Σ f·(L·d) on the whole forces every step; with bit 1 of ``sums``
+    (the controller's steps) the Love–Weber sums Σ d ⊗ f of the elastic forces on the
+    second discs, with bit 2 (the stiffness schedule) the affine stiffness sums
+    k_n a_n² + k_s a_t² per component (a_n = n·E_c·d, a_t = t·E_c·d, ½ for xy); see
+    :func:`cell_control`."""
     e_fric = 0.0
     e_damp = 0.0
     sxx = 0.0
@@ -387,10 +407,13 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, C
         mi = 0.0
         for k in range(k0, k1):
             j = pj[k]
+            dx = D[X, j] - xi
+            dy = D[Y, j] - yi
             kx = image[0, k]
             ky = image[1, k]
-            dx = D[X, j] - xi + h[0, 0] * kx + h[0, 1] * ky
-            dy = D[Y, j] - yi + h[1, 0] * kx + h[1, 1] * ky
+            if kx != 0 or ky != 0:  # (the pairs inside the cell, most of them, skip the shift)
+                dx += h[0, 0] * kx + h[0, 1] * ky
+                dy += h[1, 0] * kx + h[1, 1] * ky
             rj = D[RADIUS, j]
             rs = ri + rj
             d2 = dx * dx + dy * dy
@@ -417,14 +440,15 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, C
             mi -= ai * fst
             # the Love–Weber sums d ⊗ f of the elastic force on j (as the measurements; the
             # dashpots would make the control noisy), and the mean field's power on the whole force
-            ex = fn * nx - fs * ny
-            ey = fn * ny + fs * nx
-            sxx += dx * ex
-            sxy += dx * ey
-            syx += dy * ex
-            syy += dy * ey
             pw += fx * ax + fy * ay
-            if sums > 1:
+            if sums & 1:
+                ex = fn * nx - fs * ny
+                ey = fn * ny + fs * nx
+                sxx += dx * ex
+                sxy += dx * ey
+                syx += dy * ex
+                syy += dy * ey
+            if sums & 2:
                 kxx += (kn * nx * nx + ks * ny * ny) * dx * dx
                 kyy += (kn * ny * ny + ks * nx * nx) * dy * dy
                 an = nx * dy + ny * dx

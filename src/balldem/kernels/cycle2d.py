@@ -41,7 +41,7 @@ from numba import njit, prange
 
 from balldem.kernels.boundary2d import boundary_forces
 from balldem.kernels.cell2d import (
-    C_KXX, C_KYY, STIFFNESS_EVERY, STRESS, advance_cell, affine_since_build, cell_control, cell_pairs_range,
+    C_KXX, C_KYY, CONTROL_EVERY, STIFFNESS_EVERY, STRESS, advance_cell, affine_since_build, cell_control, cell_pairs_range,
 )
 from balldem.kernels.contact2d import disc_pairs_range, disc_walls, rolling_pairs_range, rolling_walls
 from balldem.kernels.history2d import history_row
@@ -245,12 +245,12 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
     vold = np.zeros((nb, 2))
     fcell = np.eye(2)  # the periodic cell's deformation since the last neighbour build, h·h_ref⁻¹
     cell_area = 1.0
-    # what the contact pass sums for the cell: 0 nothing (the cell is at rest), 1 its stress (for the
-    # cell's work when it moves), 2 also the stiffnesses (a held stress needs them)
+    # what the contact pass sums for the cell on its control steps: the stress (bit 1) when the cell
+    # moves or holds a stress, the stiffnesses (bit 2) when it holds one (the gain)
     cell_sums = 0
     for c in range(3):
         if cell.mode[c] == STRESS:
-            cell_sums = 2
+            cell_sums = 3
         elif cell.target[c] != 0.0 and cell_sums == 0:
             cell_sums = 1
     for cyc in range(ncycles):
@@ -275,16 +275,18 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
                 for k in range(nb):
                     vold[k, 0] = D[VX, sides[k]]
                     vold[k, 1] = D[VY, sides[k]]
-        # (the cell's stiffness sums on schedule, or while it has none)
-        new_k = cell.active and ((cell.step0 + cyc) % STIFFNESS_EVERY == 0
-                                 or (cell.status[C_KXX] == 0.0 and cell.status[C_KYY] == 0.0))
+        # the cell's control steps (its stress summed), and its stiffness sums on their schedule or while it
+        # has none (both counted from the model's first step: a restart keeps the schedule)
+        step = cell.step0 + cyc
+        sample = cell.active and step % CONTROL_EVERY == 0
+        new_k = sample and (step % STIFFNESS_EVERY == 0 or (cell.status[C_KXX] == 0.0 and cell.status[C_KYY] == 0.0))
+        flags = (cell_sums if new_k else cell_sums & 1) if sample else 0
         # 2. contact forces: disc pairs in parallel chunks, then disc–wall contacts
         for t in prange(nt):
             if cell.active:
                 cell_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.image,
                                  pairs.fs, pairs.fn, KN, KS, MU, COH, dt, motion.beta, F[t], energy[t], track_energy,
-                                 motion.overlap_limit, bad[t:t + 1], cell.h, cell.vel, cell.sums[t],
-                                 cell_sums if new_k else min(cell_sums, 1))
+                                 motion.overlap_limit, bad[t:t + 1], cell.h, cell.vel, cell.sums[t], flags)
             else:
                 disc_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.fs,
                                  pairs.fn, KN, KS, MU, COH, dt, motion.beta, F[t], energy[t], track_energy,
@@ -316,7 +318,7 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
             outside[t] = r[4]
         # the periodic cell's controller: this cycle's stress, the cell's work, L of the next step
         if cell.active:
-            wcell = cell_control(cell, nt, dt, new_k, cell_area)
+            wcell = cell_control(cell, nt, dt, sample, new_k, cell_area)
             guard[0] += wcell
             if track_energy:
                 energy[0, E_CELL_WORK] += wcell

@@ -45,7 +45,8 @@ import numpy as np
 
 from balldem.errors import InputError
 from balldem.kernels.cell2d import (
-    C_KXX, C_KXY, C_KYY, C_SXX, C_SXY, C_SYX, C_SYY, C_WITHIN, NSTATUS, NSUMS, STRAIN_RATE, STRESS, cell_bins,
+    C_IXX, C_IXY, C_IYY, C_KXX, C_KXY, C_KYY, C_SXX, C_SXY, C_SYX, C_SYY, C_WITHIN, NSTATUS, NSUMS, STRAIN_RATE, STRESS,
+    cell_bins,
 )
 
 #: the controlled components, in the kernel's order
@@ -158,6 +159,7 @@ class PeriodicCell:
         self.mode, self.target, self.gain, self.max_strain_rate = mode, target, gain, cap
         self.tolerance, self.window, self.stress_scale = tol, int(window), scale
         self.status[C_WITHIN] = 0.0
+        self.status[[C_IXX, C_IYY, C_IXY]] = 0.0  # the integral terms start again
         # the prescribed rates act from the next step; a held stress's rate from the next cycle's stress
         for c, (a, b) in enumerate(((0, 0), (1, 1), (0, 1))):
             rate = -target[c] if mode[c] == STRAIN_RATE else 0.0
