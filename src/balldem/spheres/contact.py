@@ -106,20 +106,210 @@ def coulomb(fx, fy, fz, fmax, ks, vtx, vty, vtz, beta, track_energy):
     return fx, fy, fz, fx - bk * vtx, fy - bk * vty, fz - bk * vtz, 0.0, False
 
 
+# The pair kernel works on blocks of PB pairs in contact, in three passes: the gather
+# (positions, velocities, spins, radii, materials and the stored shear force of each
+# pair into the scratch ``W``), the contact law over the block (a loop over scratch
+# columns alone, without branches: the compiler runs it on SIMD lanes), and the scatter
+# (forces and moments summed into ``out`` in the order of the list).  ``W`` is one flat
+# array with a row of PB columns per quantity, the row at a constant offset, so that the
+# compiler sees the rows of a block cannot overlap.
+PB = 64
+(Q_DX, Q_DY, Q_DZ, Q_RI, Q_RJ, Q_KN, Q_KS, Q_MU, Q_COH, Q_DVX, Q_DVY, Q_DVZ, Q_WIX, Q_WIY, Q_WIZ,
+ Q_WJX, Q_WJY, Q_WJZ, Q_FSX, Q_FSY, Q_FSZ) = range(21)
+# the law's results (the stored shear force over its input)
+(Q_FX, Q_FY, Q_FZ, Q_QX, Q_QY, Q_QZ, Q_AI, Q_AJ, Q_FN, Q_OV, Q_EF, Q_ED, Q_ET) = range(21, 34)
+NQ = 34
+
+
+@njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+def _block_law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0):
+    """The contact law (module docstring) of the nq pairs gathered in ``W``; ``uniform``:
+    every pair has the materials kn0, ks0, mu0, coh0 (one type), not gathered."""
+    for q in range(nq):
+        dx = W[Q_DX * PB + q]
+        dy = W[Q_DY * PB + q]
+        dz = W[Q_DZ * PB + q]
+        ri = W[Q_RI * PB + q]
+        rj = W[Q_RJ * PB + q]
+        d = np.sqrt(dx * dx + dy * dy + dz * dz)
+        inv = 1.0 / d
+        u = (ri + rj) - d
+        if uniform:
+            kn = kn0
+            ks = ks0
+            mu = mu0
+            coh = coh0
+        else:
+            kn = W[Q_KN * PB + q]
+            ks = W[Q_KS * PB + q]
+            mu = W[Q_MU * PB + q]
+            coh = W[Q_COH * PB + q]
+        dvx = W[Q_DVX * PB + q]
+        dvy = W[Q_DVY * PB + q]
+        dvz = W[Q_DVZ * PB + q]
+        wxi = W[Q_WIX * PB + q]
+        wyi = W[Q_WIY * PB + q]
+        wzi = W[Q_WIZ * PB + q]
+        wxj = W[Q_WJX * PB + q]
+        wyj = W[Q_WJY * PB + q]
+        wzj = W[Q_WJZ * PB + q]
+        nx = dx * inv
+        ny = dy * inv
+        nz = dz * inv
+        ai = ri - 0.5 * u
+        aj = rj - 0.5 * u
+        s = dt * inv * inv
+        rx = s * (dy * dvz - dz * dvy)
+        ry = s * (dz * dvx - dx * dvz)
+        rz = s * (dx * dvy - dy * dvx)
+        tw = 0.5 * dt * ((wxi + wxj) * nx + (wyi + wyj) * ny + (wzi + wzj) * nz)
+        cx = ai * wxi + aj * wxj
+        cy = ai * wyi + aj * wyj
+        cz = ai * wzi + aj * wzj
+        vx = dvx - (cy * nz - cz * ny)
+        vy = dvy - (cz * nx - cx * nz)
+        vz = dvz - (cx * ny - cy * nx)
+        vn = vx * nx + vy * ny + vz * nz
+        vtx = vx - vn * nx
+        vty = vy - vn * ny
+        vtz = vz - vn * nz
+        fsx, fsy, fsz = shear_update(W[Q_FSX * PB + q], W[Q_FSY * PB + q], W[Q_FSZ * PB + q], rx, ry, rz, tw,
+                                     nx, ny, nz, vtx, vty, vtz, ks, dt)
+        fn = kn * u
+        fmax = mu * fn + coh
+        # the Coulomb limit (:func:`coulomb`) without a branch
+        f2 = fsx * fsx + fsy * fsy + fsz * fsz
+        sliding = f2 > fmax * fmax
+        f = np.sqrt(f2)
+        scale = fmax / f if sliding else 1.0
+        bk = 0.0 if sliding else beta * ks
+        fsx *= scale
+        fsy *= scale
+        fsz *= scale
+        ftx = fsx - bk * vtx
+        fty = fsy - bk * vty
+        ftz = fsz - bk * vtz
+        fnt = fn - beta * kn * vn
+        W[Q_FSX * PB + q] = fsx
+        W[Q_FSY * PB + q] = fsy
+        W[Q_FSZ * PB + q] = fsz
+        W[Q_FN * PB + q] = fn
+        W[Q_FX * PB + q] = fnt * nx + ftx
+        W[Q_FY * PB + q] = fnt * ny + fty
+        W[Q_FZ * PB + q] = fnt * nz + ftz
+        W[Q_QX * PB + q] = ny * ftz - nz * fty
+        W[Q_QY * PB + q] = nz * ftx - nx * ftz
+        W[Q_QZ * PB + q] = nx * fty - ny * ftx
+        W[Q_AI * PB + q] = ai
+        W[Q_AJ * PB + q] = aj
+        W[Q_OV * PB + q] = u - overlap_limit * min(ri, rj)
+        if track_energy:
+            W[Q_EF * PB + q] = fmax * (f - fmax) / ks if sliding else 0.0
+            W[Q_ED * PB + q] = beta * kn * vn * vn * dt
+            W[Q_ET * PB + q] = 0.0 if sliding else beta * ks * (vtx * vtx + vty * vty + vtz * vtz) * dt
+
+
+@njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+def _block_scatter(W, WK, nq, start, pj, P, out, bad, track_energy, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric,
+                   e_damp):
+    """Sums the forces of the nq pairs of the block into ``out`` in the list's order: on j
+    as each pair comes, on i (``row``, its sums carried in fxi … mzi) when its row ends."""
+    for q in range(nq):
+        k = WK[q]
+        j = pj[k]
+        if k >= start[row + 1]:
+            # (a row without contacts adds zeros)
+            out[0, row] += fxi
+            out[1, row] += fyi
+            out[2, row] += fzi
+            out[3, row] += mxi
+            out[4, row] += myi
+            out[5, row] += mzi
+            row += 1
+            while k >= start[row + 1]:
+                row += 1
+            fxi = 0.0
+            fyi = 0.0
+            fzi = 0.0
+            mxi = 0.0
+            myi = 0.0
+            mzi = 0.0
+        P[P_FSX, k] = W[Q_FSX * PB + q]
+        P[P_FSY, k] = W[Q_FSY * PB + q]
+        P[P_FSZ, k] = W[Q_FSZ * PB + q]
+        P[P_FN, k] = W[Q_FN * PB + q]
+        if track_energy:
+            e_fric += W[Q_EF * PB + q]
+            e_damp += W[Q_ED * PB + q]
+            e_damp += W[Q_ET * PB + q]
+        if W[Q_OV * PB + q] > 0.0:
+            bad[0] = k + 1
+        fx = W[Q_FX * PB + q]
+        fy = W[Q_FY * PB + q]
+        fz = W[Q_FZ * PB + q]
+        qx = W[Q_QX * PB + q]
+        qy = W[Q_QY * PB + q]
+        qz = W[Q_QZ * PB + q]
+        ai = W[Q_AI * PB + q]
+        aj = W[Q_AJ * PB + q]
+        out[0, j] += fx
+        out[1, j] += fy
+        out[2, j] += fz
+        out[3, j] -= aj * qx
+        out[4, j] -= aj * qy
+        out[5, j] -= aj * qz
+        fxi -= fx
+        fyi -= fy
+        fzi -= fz
+        mxi -= ai * qx
+        myi -= ai * qy
+        mzi -= ai * qz
+    return row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp
+
+
+@njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+def _block(W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0, row, fxi, fyi,
+           fzi, mxi, myi, mzi, e_fric, e_damp):
+    """The law of a gathered block (:func:`_block_law`, a variant for each flag) and its scatter."""
+    if uniform:
+        if track_energy:
+            _block_law(W, nq, dt, beta, overlap_limit, True, True, kn0, ks0, mu0, coh0)
+        else:
+            _block_law(W, nq, dt, beta, overlap_limit, False, True, kn0, ks0, mu0, coh0)
+    elif track_energy:
+        _block_law(W, nq, dt, beta, overlap_limit, True, False, kn0, ks0, mu0, coh0)
+    else:
+        _block_law(W, nq, dt, beta, overlap_limit, False, False, kn0, ks0, mu0, coh0)
+    return _block_scatter(W, WK, nq, start, pj, P, out, bad, track_energy, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp)
+
+
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, COH, dt, beta, out, energy,
-                       track_energy, overlap_limit, bad, S, SK):
+                       track_energy, overlap_limit, bad, W, WK):
     """Forces of the neighbour pairs of spheres i0 ≤ i < i1 (half list, j > i; the image
     of j shifted by ``SHIFT[pimg[k]]`` in a periodic box).  ``bad[0]`` receives 1 + the
     index of a pair whose overlap exceeds ``overlap_limit`` × the smaller radius.
 
-    Each sphere's row is done in two passes: the geometry of its pairs (branch vector,
-    1/d, overlap) into the scratch ``S`` (5, ≥ longest row) and ``SK`` (the pair indices),
-    then the law for the pairs in contact.  Short loop bodies let the processor overlap
-    more pairs (the square root and the division of one with the law of another):
-    measured 15 % faster than one pass."""
+    The pairs in contact are gathered into the scratch ``W`` (NQ·PB floats) and ``WK``
+    (PB pair indices) a block of PB at a time, the law is applied to the block
+    in one loop without branches (SIMD) and the results are scattered in the list's
+    order, so that the sums, and the results, are those of one pair after the other."""
     e_fric = 0.0
     e_damp = 0.0
+    row = i0  # the row of the sums fxi … mzi (a row's pairs follow those of the rows before)
+    fxi = 0.0
+    fyi = 0.0
+    fzi = 0.0
+    mxi = 0.0
+    myi = 0.0
+    mzi = 0.0
+    nq = 0
+    # one type of pair (one material): its constants, not a gather per pair
+    uniform = KN.shape[0] == 1 and KN.shape[1] == 1
+    kn0 = KN[0, 0]
+    ks0 = KS[0, 0]
+    mu0 = MU[0, 0]
+    coh0 = COH[0, 0]
     for i in range(i0, i1):
         k0 = start[i]
         k1 = start[i + 1]
@@ -129,32 +319,6 @@ def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, 
         yi = D[Y, i]
         zi = D[Z, i]
         ri = D[RADIUS, i]
-        nq = 0
-        for k in range(k0, k1):
-            j = pj[k]
-            c = pimg[k]
-            dx = D[X, j] + SHIFT[c, 0] - xi
-            dy = D[Y, j] + SHIFT[c, 1] - yi
-            dz = D[Z, j] + SHIFT[c, 2] - zi
-            rs = ri + D[RADIUS, j]
-            d2 = dx * dx + dy * dy + dz * dz
-            if d2 >= rs * rs:
-                P[P_FSX, k] = 0.0
-                P[P_FSY, k] = 0.0
-                P[P_FSZ, k] = 0.0
-                P[P_FN, k] = 0.0
-                continue
-            d = np.sqrt(d2)
-            inv = 1.0 / d
-            S[0, nq] = dx
-            S[1, nq] = dy
-            S[2, nq] = dz
-            S[3, nq] = inv
-            S[4, nq] = rs - d
-            SK[nq] = k
-            nq += 1
-        if nq == 0:
-            continue
         vxi = D[VX, i]
         vyi = D[VY, i]
         vzi = D[VZ, i]
@@ -162,91 +326,62 @@ def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, 
         wyi = D[WY, i]
         wzi = D[WZ, i]
         ti = dtype[i]
-        fxi = 0.0
-        fyi = 0.0
-        fzi = 0.0
-        mxi = 0.0
-        myi = 0.0
-        mzi = 0.0
-        for q in range(nq):
-            k = SK[q]
+        for k in range(k0, k1):
             j = pj[k]
-            dx = S[0, q]
-            dy = S[1, q]
-            dz = S[2, q]
-            inv = S[3, q]
-            u = S[4, q]
-            nx = dx * inv
-            ny = dy * inv
-            nz = dz * inv
+            c = pimg[k]
+            dx = D[X, j] + SHIFT[c, 0] - xi
+            dy = D[Y, j] + SHIFT[c, 1] - yi
+            dz = D[Z, j] + SHIFT[c, 2] - zi
             rj = D[RADIUS, j]
-            tj = dtype[j]
-            kn = KN[ti, tj]
-            ks = KS[ti, tj]
-            ai = ri - 0.5 * u
-            aj = rj - 0.5 * u
-            dvx = D[VX, j] - vxi
-            dvy = D[VY, j] - vyi
-            dvz = D[VZ, j] - vzi
-            wxj = D[WX, j]
-            wyj = D[WY, j]
-            wzj = D[WZ, j]
-            s = dt * inv * inv
-            rx = s * (dy * dvz - dz * dvy)
-            ry = s * (dz * dvx - dx * dvz)
-            rz = s * (dx * dvy - dy * dvx)
-            tw = 0.5 * dt * ((wxi + wxj) * nx + (wyi + wyj) * ny + (wzi + wzj) * nz)
-            cx = ai * wxi + aj * wxj
-            cy = ai * wyi + aj * wyj
-            cz = ai * wzi + aj * wzj
-            vx = dvx - (cy * nz - cz * ny)
-            vy = dvy - (cz * nx - cx * nz)
-            vz = dvz - (cx * ny - cy * nx)
-            vn = vx * nx + vy * ny + vz * nz
-            vtx = vx - vn * nx
-            vty = vy - vn * ny
-            vtz = vz - vn * nz
-            fsx, fsy, fsz = shear_update(P[P_FSX, k], P[P_FSY, k], P[P_FSZ, k], rx, ry, rz, tw, nx, ny, nz,
-                                         vtx, vty, vtz, ks, dt)
-            fn = kn * u
-            fsx, fsy, fsz, ftx, fty, ftz, de, sliding = coulomb(fsx, fsy, fsz, MU[ti, tj] * fn + COH[ti, tj], ks,
-                                                                vtx, vty, vtz, beta, track_energy)
-            P[P_FSX, k] = fsx
-            P[P_FSY, k] = fsy
-            P[P_FSZ, k] = fsz
-            P[P_FN, k] = fn
-            fnt = fn - beta * kn * vn
-            if track_energy:
-                e_fric += de
-                e_damp += beta * kn * vn * vn * dt
-                if not sliding:
-                    e_damp += beta * ks * (vtx * vtx + vty * vty + vtz * vtz) * dt
-            if u > overlap_limit * min(ri, rj):
-                bad[0] = k + 1
-            fx = fnt * nx + ftx
-            fy = fnt * ny + fty
-            fz = fnt * nz + ftz
-            qx = ny * ftz - nz * fty
-            qy = nz * ftx - nx * ftz
-            qz = nx * fty - ny * ftx
-            out[0, j] += fx
-            out[1, j] += fy
-            out[2, j] += fz
-            out[3, j] -= aj * qx
-            out[4, j] -= aj * qy
-            out[5, j] -= aj * qz
-            fxi -= fx
-            fyi -= fy
-            fzi -= fz
-            mxi -= ai * qx
-            myi -= ai * qy
-            mzi -= ai * qz
-        out[0, i] += fxi
-        out[1, i] += fyi
-        out[2, i] += fzi
-        out[3, i] += mxi
-        out[4, i] += myi
-        out[5, i] += mzi
+            rs = ri + rj
+            d2 = dx * dx + dy * dy + dz * dz
+            if d2 >= rs * rs:
+                P[P_FSX, k] = 0.0
+                P[P_FSY, k] = 0.0
+                P[P_FSZ, k] = 0.0
+                P[P_FN, k] = 0.0
+                continue
+            if not uniform:
+                tj = dtype[j]
+                W[Q_KN * PB + nq] = KN[ti, tj]
+                W[Q_KS * PB + nq] = KS[ti, tj]
+                W[Q_MU * PB + nq] = MU[ti, tj]
+                W[Q_COH * PB + nq] = COH[ti, tj]
+            W[Q_DX * PB + nq] = dx
+            W[Q_DY * PB + nq] = dy
+            W[Q_DZ * PB + nq] = dz
+            W[Q_RI * PB + nq] = ri
+            W[Q_RJ * PB + nq] = rj
+            W[Q_DVX * PB + nq] = D[VX, j] - vxi
+            W[Q_DVY * PB + nq] = D[VY, j] - vyi
+            W[Q_DVZ * PB + nq] = D[VZ, j] - vzi
+            W[Q_WIX * PB + nq] = wxi
+            W[Q_WIY * PB + nq] = wyi
+            W[Q_WIZ * PB + nq] = wzi
+            W[Q_WJX * PB + nq] = D[WX, j]
+            W[Q_WJY * PB + nq] = D[WY, j]
+            W[Q_WJZ * PB + nq] = D[WZ, j]
+            W[Q_FSX * PB + nq] = P[P_FSX, k]
+            W[Q_FSY * PB + nq] = P[P_FSY, k]
+            W[Q_FSZ * PB + nq] = P[P_FSZ, k]
+            WK[nq] = k
+            nq += 1
+            if nq == PB:
+                row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp = _block(
+                    W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0, row,
+                    fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp)
+                nq = 0
+    if nq > 0:
+        row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp = _block(
+            W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0, row, fxi,
+            fyi, fzi, mxi, myi, mzi, e_fric, e_damp)
+    if row < i1:
+        out[0, row] += fxi
+        out[1, row] += fyi
+        out[2, row] += fzi
+        out[3, row] += mxi
+        out[4, row] += myi
+        out[5, row] += mzi
     if track_energy:
         energy[E_FRICTION] += e_fric
         energy[E_CONTACT_DAMPING] += e_damp

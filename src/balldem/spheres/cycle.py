@@ -249,7 +249,7 @@ def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work, cell):
             else:
                 sphere_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj,
                                    pairs.img, pairs.P, pairs.shift, KN, KS, MU, COH, dt, motion.beta, F[t],
-                                   energy[t], track, motion.overlap_limit, bad[t:t + 1], work.S[t], work.SK[t])
+                                   energy[t], track, motion.overlap_limit, bad[t:t + 1], work.W[t], work.WK[t])
         if walls.sphere.shape[0] > 0:
             sphere_walls(D, dtype, walls.type_index, WL, walls.sphere, walls.wall, walls.P, KN, KS, MU, COH, dt,
                          motion.beta, F[0], energy[0], track, motion.overlap_limit, bad[0:1])

@@ -20,6 +20,7 @@ import numpy as np
 from balldem.errors import InputError, InstabilityError, WorkingSpaceError
 from balldem.kernels.neighbours2d import balanced_chunks
 from balldem.spheres import layout as L
+from balldem.spheres.contact import NQ, PB
 from balldem.spheres.cycle import run_cycles
 from balldem.spheres.state import PairKernel, WallKernel
 
@@ -52,6 +53,8 @@ class WorkKernel(NamedTuple):
     info: np.ndarray  # (2,) status details
     S: np.ndarray  # (chunks, 5, longest row) per-chunk scratch of the pair kernel's first pass
     SK: np.ndarray  # (chunks, longest row) its pair indices
+    W: np.ndarray  # (chunks, NQ·PB) per-chunk scratch of the fixed box's pair kernel (:mod:`balldem.spheres.contact`)
+    WK: np.ndarray  # (chunks, PB) its pair indices
 
 
 def spatial_permutation(D, n):
@@ -78,6 +81,8 @@ class Stepper:
         self.chunks = None
         self._S = None  # the pair kernel's scratch (:meth:`scratch`)
         self._SK = None
+        self._W = None  # the blocked pair kernel's scratch
+        self._WK = None
 
     def rebuild(self):
         m = self.m
@@ -132,7 +137,10 @@ class Stepper:
         if self._S is None or self._S.shape[0] != shape[0] or self._S.shape[2] < shape[2]:
             self._S = np.zeros(shape)
             self._SK = np.zeros((shape[0], shape[2]), np.int64)
-        return self._S, self._SK
+        if self._W is None or self._W.shape[0] != shape[0]:
+            self._W = np.zeros((shape[0], NQ * PB))
+            self._WK = np.zeros((shape[0], PB), np.int64)
+        return self._S, self._SK, self._W, self._WK
 
     def run(self, ncycles, dt):
         m = self.m
