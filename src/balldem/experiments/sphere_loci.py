@@ -1,0 +1,411 @@
+"""Yield loci of regular sphere arrays on the deviatoric plane by stress probing, and the
+flow direction at each locus point (issue 13, point 4, second and third bullets;
+docs/experiments/chapter4.md).
+
+**The protocol** (a true-triaxial probe at constant mean stress and constant Lode angle,
+the periodic-cell form of Thornton's (2000) DEM tests, Géotechnique 50(1) 43–53, which
+held p′ and b = (σ2 − σ3)/(σ1 − σ3) constant while one axis was strained):
+
+* the array is built and consolidated isotropically to σ₀ by
+  :func:`balldem.experiments.sphere_arrays.build` (same array, contacts, damping);
+* a probe direction ω on the deviatoric plane is chosen, measured from the projected
+  z axis towards the projected y axis, the coordinates of :mod:`balldem.theory`
+  (``X = √(3/2)(σy − σx)/I₁``, ``Y = (2σz − σy − σx)/(√2 I₁)``, §4.3.1), so the stress
+  path is ``σ = σ₀(1, 1, 1) + q d(ω)`` with ``d = cos ω U_Y + sin ω U_X`` in (z, y, x);
+* the minor axis k of ``d`` (its smallest component) is **extended** at the constant true
+  strain rate of the inertial number I (as :func:`~balldem.experiments.sphere_arrays.strength`);
+  the other two normal stresses are held (the cell's stress control) at
+  ``σ₀ + q d_j`` with ``q = (σ_k − σ₀)/d_k`` from the measured σ_k, the targets refreshed
+  every ``update`` cycles: the mean stress stays σ₀ and the Lode angle ω.  The minor
+  axis, not the major: every mechanism met here extends the minor axis, while the
+  major one may be rigid (the fcc's lateral contacts: on its segments the mechanism has
+  dε_yy = 0, and a strain-controlled y would only load the y contacts elastically);
+* the three shear stresses are held at 0 (a flexible boundary): the principal stress
+  axes stay on the cell's axes, while the cell may shear (a non-coaxial strain
+  increment would show, ``noncoaxiality``);
+* failure is the peak of the stress obliquity ``r = hypot(X, Y) = τ_oct/σ_oct`` of the
+  measured stress (the rigid-sphere loci are cones: the normalised point does not
+  depend on the mean stress, 4.25); the probe runs until the extension of the minor axis is
+  ``post_peak_strain`` (of the minor axis's extension) past the running peak, or to
+  ``max_strain``, or until a held target would fall to 0 (the path has left the
+  compressive stresses without failure: the fcc's tension cut-off);
+* **the DEM locus point** is the measured (X, Y) at the peak; **the theory's point** is
+  where the ray from the origin through it meets the theory's locus (so a servo lag in
+  ω does not count as a difference); the difference is ``r_DEM/r_theory − 1``;
+* **the flow** is the cell's strain increment from the peak over the next
+  ``flow_strain`` of the minor axis's extension, ``dε = −sym(h₂ h₁⁻¹ − I)`` (compression positive),
+  drawn on the deviatoric plane as ``(U_X·e, U_Y·e)`` with ``e = (dε_zz, dε_yy, dε_xx)``
+  (the projection along (1, 1, 1) that fig 4.9(a) of :mod:`balldem.theory.figures_ch4`
+  draws); its angle to the outward normal of the theory's locus at the theory's point is
+  tabulated, beside the theory's own flow there (4.10: the strain increment of the
+  mechanism θ of that point).
+
+**The theory's loci.**  For body-centred orthorhombic arrays with open gaps T, U, V
+(``bcc``, ``bct`` with 2/3 < D′ < 2) the locus is 4.25 for every mechanism θ
+(:func:`balldem.theory.orthorhombic.yield_locus_xy`; an ellipse, a circle of radius μ for
+bcc).  The face-centred cubic array is D′ = 2 with the gaps T, U **closed**: its lateral
+contacts (along x and y) can carry any compression, so a mechanism may not shorten x or y
+(a ≤ 0, b ≤ 0 in 4.10, i.e. θ in [−30°, 30°]).  The raw ellipse of 4.25 (figs 4.4–4.6)
+applies on that arc only; beyond it the array yields with the end mechanism (θ = +30°:
+b = 0, y rigid; θ = −30°: a = 0, x rigid) and the lateral contacts adding any σ_yy (or
+σ_xx): the segments from the arc's ends towards the uniaxial points σ/I₁ = e_y and e_x,
+derived here from 4.25 and the lateral contacts' normal forces (4.13), and closed by the
+tension cut-off σz = 0 (no mechanism of the family shortens x or y, so the array has
+no finite strength there: z extension).  ``fcc_completed`` is that curve; on its
+segments the flow (the end mechanism) is *not* normal: ``e·(e_y − σ/I₁) = −μF ≠ 0``
+(4.19, 4.25), so the 4.10 flow is normal on the arc and not on the segments.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field, replace
+
+import numpy as np
+
+from balldem.errors import InputError
+from balldem.experiments import sphere_arrays as sa
+
+#: the unit vectors of the deviatoric plane in (z, y, x), as balldem.theory.orthorhombic.locus
+U_Y = np.array([2.0, -1.0, -1.0]) / math.sqrt(6.0)
+U_X = np.array([0.0, 1.0, -1.0]) / math.sqrt(2.0)
+LOCUS_PACKINGS = ("fcc", "bcc", "bct")
+#: the record's columns
+COLUMNS = {
+    "cycle": "cycles since the start of the probe",
+    "minor_extension_pct": "extension of the strain-controlled (minor) axis since the isotropic point (%)",
+    "szz": "σ_zz, Love–Weber over the cell volume, compression positive",
+    "syy": "σ_yy",
+    "sxx": "σ_xx",
+    "max_shear": "the largest abs of the shear stresses (held at 0)",
+    "X": "√(3/2)(σy − σx)/I₁ (§4.3.1)",
+    "Y": "(2σz − σy − σx)/(√2 I₁)",
+    "r": "hypot(X, Y) = τ_oct/σ_oct",
+    "omega_deg": "the polar angle of (X, Y) from +Y towards +X (degrees)",
+    "mean_over_s0": "I₁/(3σ₀)",
+    "sliding_fraction": "fraction of the inclined contacts at the Coulomb limit",
+    "lateral_contacts": "contacts whose normal is within 30° of the xy-plane",
+    "spin": "the largest abs of a sphere's spin component",
+}
+RECORD_DTYPE = np.dtype([(n, "i8" if n in ("cycle", "lateral_contacts") else "f8") for n in COLUMNS])
+
+
+@dataclass
+class ProbeParameters:
+    """Parameters of :func:`probe` (module docstring); the array's are those of
+    :class:`balldem.experiments.sphere_arrays.ArrayParameters`."""
+
+    packing: str = "fcc"
+    friction: float = 0.3
+    omega_deg: float = 0.0
+    dprime: float | None = None
+    fix_spin: bool = False
+    inertial_number: float = 1e-4
+    strain_rate: float | None = None
+    max_strain: float = 1.0  # per cent extension of the minor axis
+    post_peak_strain: float = 0.05  # per cent past the running peak before stopping
+    flow_strain: float = 0.02  # per cent of the minor axis's extension over which the flow is measured
+    update: int = 5  # cycles between refreshes of the held stresses
+    record_every: int = 100
+    cell_stress: float = 100.0
+    stiffness_ratio: float = 1e4
+    threads: int = 1
+
+    def resolved(self):
+        p = self
+        if p.packing not in LOCUS_PACKINGS:
+            raise InputError(argument="packing", reason=f"must be one of {', '.join(LOCUS_PACKINGS)} for the loci, "
+                             f"got {p.packing!r}")
+        for name in ("omega_deg", "max_strain", "post_peak_strain", "flow_strain", "inertial_number"):
+            v = getattr(p, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise InputError(argument=name, reason=f"must be a finite number, got {v!r}")
+        for name in ("max_strain", "post_peak_strain", "flow_strain", "inertial_number"):
+            if not getattr(p, name) > 0:
+                raise InputError(argument=name, reason=f"must be positive, got {getattr(p, name)!r}")
+        if not p.flow_strain <= p.post_peak_strain:
+            raise InputError(argument="flow_strain", reason=f"must not exceed post_peak_strain = "
+                             f"{p.post_peak_strain!r}, got {p.flow_strain!r}")
+        for name in ("update", "record_every"):
+            v = getattr(p, name)
+            if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+                raise InputError(argument=name, reason=f"must be a positive whole number of cycles, got {v!r}")
+        if p.strain_rate is not None and not p.strain_rate > 0:
+            raise InputError(argument="strain_rate", reason=f"must be positive, got {p.strain_rate!r}")
+        self.array_parameters()  # friction, dprime, cell_stress …: named by ArrayParameters
+        return p
+
+    def array_parameters(self):
+        return sa.ArrayParameters(packing=self.packing, friction=self.friction, dprime=self.dprime,
+                                  fix_spin=self.fix_spin, inertial_number=self.inertial_number,
+                                  cell_stress=self.cell_stress, stiffness_ratio=self.stiffness_ratio,
+                                  threads=self.threads).resolved()
+
+
+@dataclass
+class ProbeResult:
+    """One probe: the record (:data:`RECORD_DTYPE`), the DEM locus point, the theory's
+    point on the same ray, the flow and its angles (degrees, signed, positive
+    anticlockwise in (X, Y) from the normal to the flow)."""
+
+    parameters: dict
+    record: np.ndarray
+    point: dict  # X, Y, r, omega_deg of the DEM peak, and its stresses
+    theory: dict  # r and (X, Y) on the same ray, the normal, the theory's flow, the curve used
+    flow: dict  # e (z, y, x), its deviatoric projection, angle to the normal, non-coaxiality
+    peaked: bool
+    strain_rate: float
+    seconds: float
+    rate_check: dict = field(default_factory=dict)
+
+    def summary(self):
+        return {k: v for k, v in asdict(self).items() if k != "record"}
+
+
+# ---------------------------------------------------------------- the theory's curves
+def _cosines(packing, dprime):
+    from balldem.theory.orthorhombic import bct_cosines
+
+    return tuple(float(v) for v in bct_cosines({"fcc": 2.0, "bcc": 1.0}.get(packing, dprime)))
+
+
+def theory_curve(packing, mu, dprime=None, num=4001, completed=True):
+    """The theory's yield locus on the deviatoric plane as a closed polyline:
+    ``(X, Y, theta, kind)``: the vertices, the mechanism angle θ of 4.10 whose flow
+    applies at each (nan on the tension cut-off) and the part: 0 the 4.25 ellipse, 1 a
+    lateral-contact segment (fcc), 2 the tension cut-off σz = 0 (fcc).
+
+    ``completed=False`` (or bcc, bct): the whole 4.25 ellipse (figs 4.4–4.6,
+    :func:`balldem.theory.orthorhombic.yield_locus_xy`); fcc with ``completed=True``: the
+    4.25 arc θ ∈ [−30°, 30°] and the lateral-contact segments (module docstring)."""
+    from balldem.theory.orthorhombic import yield_locus_xy
+
+    l, m, n = _cosines(packing, dprime)
+    if packing != "fcc" or not completed:
+        th = np.linspace(0.0, 2.0 * np.pi, num)
+        x, y = yield_locus_xy(l, m, n, mu, theta=th)
+        return np.asarray(x), np.asarray(y), th, np.zeros(num, int)
+    th = np.linspace(-np.pi / 6, np.pi / 6, num)
+    ax, ay = (np.asarray(v) for v in yield_locus_xy(l, m, n, mu, theta=th))
+    ex = (-math.sqrt(1.5), -1.0 / math.sqrt(2.0))  # σ/I₁ = e_x
+    ey = (math.sqrt(1.5), -1.0 / math.sqrt(2.0))  # σ/I₁ = e_y
+    t = np.linspace(0.0, 1.0, 201)[1:]
+    # θ = +30° (b = 0, y rigid) to e_y; e_y to e_x (σz = 0); e_x back to θ = −30° (a = 0, x rigid)
+    sy_x, sy_y = ax[-1] + t * (ey[0] - ax[-1]), ay[-1] + t * (ey[1] - ay[-1])
+    cut_x, cut_y = ey[0] + t * (ex[0] - ey[0]), ey[1] + t * (ex[1] - ey[1])
+    sx_x, sx_y = ex[0] + t * (ax[0] - ex[0]), ex[1] + t * (ay[0] - ex[1])
+    x = np.concatenate([ax, sy_x, cut_x, sx_x])
+    y = np.concatenate([ay, sy_y, cut_y, sx_y])
+    theta = np.concatenate([th, np.full(t.size, np.pi / 6), np.full(t.size, np.nan), np.full(t.size, -np.pi / 6)])
+    kind = np.concatenate([np.zeros(num, int), np.ones(t.size, int), np.full(t.size, 2), np.ones(t.size, int)])
+    return x, y, theta, kind
+
+
+def ray_hit(x, y, omega, far=False):
+    """Where the ray from the origin at ω (radians from +Y towards +X) meets the closed
+    polyline (x, y): ``(r, i, s)``, the distance, the segment i and its fraction s (the
+    first crossing, the origin inside; ``far``: the last, for the raw fcc ellipse, which
+    leaves the origin outside at μ below about 0.33)."""
+    u = np.array([math.sin(omega), math.cos(omega)])
+    px, py = x[:-1], y[:-1]
+    dx, dy = x[1:] - px, y[1:] - py
+    # origin + r u = p + s d  →  r u − s d = p
+    det = u[0] * (-dy) - u[1] * (-dx)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = (px * (-dy) - py * (-dx)) / det
+        s = (u[0] * py - u[1] * px) / det
+    ok = (det != 0) & (r > 0) & (s >= -1e-12) & (s <= 1 + 1e-12)
+    if not ok.any():
+        return math.inf, -1, math.nan
+    i = int(np.flatnonzero(ok)[np.argmax(r[ok]) if far else np.argmin(r[ok])])
+    return float(r[i]), i, float(s[i])
+
+
+def theory_at_ray(packing, mu, omega, dprime=None, completed=True, num=4001):
+    """The theory's locus point on the ray ω: r, X, Y, the outward normal, the theory's
+    flow there (4.10 of the mechanism θ of the point, projected on the deviatoric plane)
+    and its angle to the normal (degrees); r = inf on the fcc's tension cut-off."""
+    from balldem.theory.orthorhombic import strain_increment_vector
+
+    x, y, theta, kind = theory_curve(packing, mu, dprime, num=num, completed=completed)
+    r, i, s = ray_hit(x, y, omega, far=not completed)
+    if i < 0 or kind[i] == 2 or kind[i + 1] == 2 and s > 0.5:
+        return {"r": math.inf, "part": "tension cut-off σz = 0: no mechanism of the family"}
+    tx, ty = x[i + 1] - x[i], y[i + 1] - y[i]
+    nx, ny = ty, -tx
+    px, py = r * math.sin(omega), r * math.cos(omega)
+    # outward: away from the inside (the origin is inside)
+    if nx * px + ny * py < 0:
+        nx, ny = -nx, -ny
+    h = math.hypot(nx, ny)
+    nx, ny = nx / h, ny / h
+    th = theta[i] + s * (theta[i + 1] - theta[i]) if kind[i] == 0 else theta[i]
+    l, m, n = _cosines(packing, dprime)
+    e = np.asarray(strain_increment_vector(l, m, n, th), float)
+    fx, fy = float(e @ U_X), float(e @ U_Y)
+    return {"r": r, "X": px, "Y": py, "normal": (nx, ny), "theta_deg": math.degrees(th),
+            "part": "4.25 ellipse" if kind[i] == 0 else "lateral contacts carry σ (segment)",
+            "flow_theory": (fx, fy), "flow_theory_angle_deg": signed_angle((nx, ny), (fx, fy))}
+
+
+def signed_angle(a, b):
+    """Signed angle (degrees) from vector a to vector b in the plane, anticlockwise positive."""
+    return math.degrees(math.atan2(a[0] * b[1] - a[1] * b[0], a[0] * b[0] + a[1] * b[1]))
+
+
+def direction(omega):
+    """The unit stress-path direction d(ω) in (z, y, x)."""
+    return math.cos(omega) * U_Y + math.sin(omega) * U_X
+
+
+def deviatoric(sig_zyx):
+    s = np.asarray(sig_zyx, float)
+    s = s / s.sum()
+    return float(math.sqrt(3.0) * s @ U_X), float(math.sqrt(3.0) * s @ U_Y)
+
+
+# ---------------------------------------------------------------- the probe
+_AXES = ("zz", "yy", "xx")  # (z, y, x) order of the theory
+
+
+def _stress_zyx(m):
+    from balldem.spheres import measure
+
+    s = measure.stress_tensor(m)
+    s = 0.5 * (s + s.T)
+    return np.array([s[2, 2], s[1, 1], s[0, 0]]), float(max(abs(s[0, 1]), abs(s[0, 2]), abs(s[1, 2])))
+
+
+def probe(packing="fcc", friction=0.3, omega_deg=0.0, dprime=None, *, rate_check=False, **kwargs) -> ProbeResult:
+    """One stress probe at constant mean stress along the deviatoric direction
+    ``omega_deg`` (module docstring).  Keywords: the fields of :class:`ProbeParameters`.
+    ``rate_check``: run again at half the strain rate and compare r at the peak."""
+    for key in kwargs:
+        if key not in ProbeParameters.__dataclass_fields__:
+            raise InputError(argument=key, reason="is not a parameter of the stress probe; expected one of "
+                             + ", ".join(ProbeParameters.__dataclass_fields__))
+    p = ProbeParameters(packing=packing, friction=friction, omega_deg=omega_deg, dprime=dprime, **kwargs).resolved()
+    res = _probe(p)
+    if rate_check:
+        half = _probe(replace(p, strain_rate=0.5 * res.strain_rate))
+        ch = half.point["r"] / res.point["r"] - 1.0
+        res.rate_check = {"half_rate_r": half.point["r"], "relative_change": ch,
+                          "converged": abs(ch) < sa.RATE_TOLERANCE, "tolerance": sa.RATE_TOLERANCE,
+                          "half_rate_flow_angle_deg": half.flow["angle_to_normal_deg"]}
+    return res
+
+
+def _probe(p):
+    t0 = time.perf_counter()
+    ap = p.array_parameters()
+    m, _, _ = sa.build(ap)
+    s0 = p.cell_stress
+    rate = p.strain_rate if p.strain_rate is not None else p.inertial_number / (ap.diameter * math.sqrt(ap.density / s0))
+    om = math.radians(p.omega_deg)
+    d = direction(om)
+    k = int(np.argmin(d))
+    others = [j for j in range(3) if j != k]
+    m.reset_cell_strain()
+    h0 = m.cell_matrix
+    shear0 = {"xy": 0.0, "xz": 0.0, "yz": 0.0}
+
+    def control(sig):
+        q = (sig[k] - s0) / d[k]
+        held = {_AXES[j]: max(s0 + q * d[j], 1e-6 * s0) for j in others}
+        m.set_cell_control(stress={**held, **shear0}, strain_rate={_AXES[k]: -rate}, tolerance=1e-3, window=100,
+                           stress_scale=s0)
+        return min(min(s0 + q * d[j] for j in others), sig[k]) > 1e-3 * s0
+
+    def minor_extension():
+        f = m.cell_matrix @ np.linalg.inv(h0)
+        return 100.0 * (f[2 - k, 2 - k] - 1.0)  # (z, y, x) index k → matrix index 2 − k
+
+    mu = ap.friction
+    rows, mats = [], []
+
+    def row(cycle):
+        sig, shear = _stress_zyx(m)
+        X, Y = deviatoric(sig)
+        c = m.contacts
+        inclined = np.abs(c["nz"]) > 0.3
+        sl = sa._sliding(m, c)
+        rows.append((cycle, minor_extension(), sig[0], sig[1], sig[2], shear, X, Y, math.hypot(X, Y),
+                     math.degrees(math.atan2(X, Y)), sig.sum() / (3 * s0),
+                     float(sl[inclined].mean()) if inclined.any() and mu > 0 else float("nan"),
+                     int((np.abs(c["nz"]) < 0.5).sum()),
+                     float(max(np.abs(m.spheres[a]).max() for a in ("wx", "wy", "wz")))))
+        mats.append(m.cell_matrix)
+
+    sig, _ = _stress_zyx(m)
+    control(sig)
+    row(0)
+    done, best, best_strain, compressive = 0, -1.0, 0.0, True
+    cap = 3 * int(math.ceil(math.log(1.0 + p.max_strain / 100.0) / (rate * m.timestep)))
+    while compressive and done < cap:
+        for _ in range(p.record_every // p.update):
+            m.cycle(p.update)
+            done += p.update
+            sig, _ = _stress_zyx(m)
+            compressive = control(sig)
+            if not compressive:  # the path reached σ = 0 on an axis: no failure in compression
+                break
+        row(done)
+        e = rows[-1][1]
+        if rows[-1][8] > best:
+            best, best_strain = rows[-1][8], e
+        if e - best_strain > p.post_peak_strain or e > p.max_strain:
+            break
+    rec = np.array(rows, RECORD_DTYPE)
+    kp = int(np.argmax(rec["r"]))
+    peaked = bool(compressive and rec["minor_extension_pct"][-1] - rec["minor_extension_pct"][kp] >= p.post_peak_strain)
+    ke = int(np.searchsorted(rec["minor_extension_pct"], rec["minor_extension_pct"][kp] + p.flow_strain))
+    ke = min(max(ke, kp + 1), len(rec) - 1)
+    de = -(mats[ke] @ np.linalg.inv(mats[kp]) - np.eye(3))
+    de = 0.5 * (de + de.T)
+    e = np.array([de[2, 2], de[1, 1], de[0, 0]])
+    off = float(max(abs(de[0, 1]), abs(de[0, 2]), abs(de[1, 2])) / np.linalg.norm(de))
+    fx, fy = float(e @ U_X), float(e @ U_Y)
+    pt = {"X": float(rec["X"][kp]), "Y": float(rec["Y"][kp]), "r": float(rec["r"][kp]),
+          "omega_deg": float(rec["omega_deg"][kp]), "minor_extension_pct": float(rec["minor_extension_pct"][kp]),
+          "stress_zyx": [float(rec[a][kp]) for a in ("szz", "syy", "sxx")],
+          "mean_over_s0": float(rec["mean_over_s0"][kp]), "max_shear_over_s0": float(rec["max_shear"].max() / s0),
+          "sliding_fraction": float(rec["sliding_fraction"][kp]),
+          "spin_times_d_over_rate": float(rec["spin"][kp] * ap.diameter / rate)}
+    pt["end"] = ("peak" if peaked else "the path reached σ = 0 on an axis (no failure in compression)"
+                 if not compressive else f"no peak to {p.max_strain:g} %")
+    th = theory_at_ray(p.packing, mu, math.radians(pt["omega_deg"]), p.dprime)
+    if math.isfinite(th["r"]) and peaked:
+        th["difference"] = pt["r"] / th["r"] - 1.0
+        th["raw_ellipse_r"] = theory_at_ray(p.packing, mu, math.radians(pt["omega_deg"]), p.dprime,
+                                            completed=False)["r"]
+        ang = signed_angle(th["normal"], (fx, fy))
+        ang_theory_flow = signed_angle(th["flow_theory"], (fx, fy))
+    else:
+        th["difference"] = float("nan")
+        ang = ang_theory_flow = float("nan")
+    flow = {"e_zyx": [float(v) for v in e], "dX": fx, "dY": fy, "angle_to_normal_deg": ang,
+            "angle_to_theory_flow_deg": ang_theory_flow, "noncoaxiality": off,
+            "volumetric_over_norm": float(e.sum() / np.linalg.norm(e)),
+            "over_minor_extension_pct": float(rec["minor_extension_pct"][ke] - rec["minor_extension_pct"][kp])}
+    return ProbeResult(parameters=asdict(p), record=rec, point=pt, theory=th, flow=flow, peaked=peaked,
+                       strain_rate=rate, seconds=time.perf_counter() - t0)
+
+
+def default_angles(packing, quick=False):
+    """The probe directions (degrees): the sector the array's symmetry needs, 0–60° for
+    the cubic bcc, 0–180° for the tetragonal fcc (in this orientation) and bct; for fcc
+    beyond 120° the ray meets the tension cut-off, one probe (150°) shows it."""
+    if packing == "bcc":
+        return (0.0, 20.0, 40.0, 60.0) if quick else tuple(np.arange(0.0, 61.0, 10.0))
+    if packing == "fcc":
+        # beyond 120° the ray meets the tension cut-off (σz → 0 before any failure): one probe shows it
+        return (0.0, 15.0, 30.0, 60.0, 90.0) if quick else tuple(np.arange(0.0, 111.0, 10.0)) + (150.0,)
+    return (0.0, 60.0, 120.0, 180.0) if quick else tuple(np.arange(0.0, 181.0, 20.0))
+
+
+def locus(packing="fcc", friction=0.3, angles=None, dprime=None, **kwargs):
+    """Probe every direction of ``angles`` (degrees; default :func:`default_angles`) in
+    this process: a list of :class:`ProbeResult`."""
+    angles = default_angles(packing) if angles is None else angles
+    return [probe(packing, friction, float(a), dprime, **kwargs) for a in angles]
