@@ -11,6 +11,10 @@
 * ``balldem reproduce periodic [--out DIR] [--quick] [--rate-check]``: the biaxial test in a
   periodic cell (issue 12): a dense random polydisperse assembly and the hexagonal lattice
   of thesis 8.1.2 with no boundary, their curves, pictures and DIR/index.html.
+* ``balldem reproduce chapter4 [--out DIR] [--quick] [--scheduler ADDRESS] [--workers N]``:
+  the sphere arrays of chapter 4 (issue 13): the strength table, the yield loci by stress
+  probing, the flow at failure and the softening of the bct family, on Dask, with
+  DIR/index.html (:mod:`balldem.experiments.chapter4`).
 * ``--rate-check`` (issue 10, point 4): each selected test is run a second time at half its
   platen velocity (``<id>.half-rate``); the report's "Rate convergence" section and
   DIR/rate_check.json compare the peaks, and one line a pair is printed.
@@ -64,6 +68,16 @@ def register(subparsers):
     q.add_argument("--rate-check", action="store_true",
                    help="also run each test at half its strain rate and compare the peaks")
     q.set_defaults(func=run_periodic)
+
+    f = sub.add_parser("chapter4", help="the sphere arrays of thesis chapter 4 (issue 13): strength table, yield "
+                       "loci by stress probing, flow at failure, bct softening, on Dask; DIR/index.html")
+    f.add_argument("--out", default="out/chapter4", metavar="DIR", help="output folder (default out/chapter4)")
+    f.add_argument("--quick", action="store_true", help="the reduced series: μ = 0.3, fcc and bcc loci, four D′ "
+                   "(under a minute on 2 cores)")
+    f.add_argument("--scheduler", metavar="ADDRESS", help="use the existing Dask cluster at ADDRESS instead of a "
+                   "local cluster")
+    f.add_argument("--workers", metavar="N", help="worker processes of the local cluster (default: one per core)")
+    f.set_defaults(func=run_chapter4)
 
 
 _RATE_HELP = ("also run each test at half its platen velocity and compare the peak stress ratio "
@@ -164,3 +178,17 @@ def run_periodic(args):
     periodic.run_series(out, quick=args.quick, rate_check=args.rate_check)
     print(f"{time.perf_counter() - t0:.1f} s; report {out}/index.html")
     return 0
+
+
+def run_chapter4(args):
+    from balldem.experiments import chapter4
+
+    out = _out(args.out)
+    if args.scheduler is not None and not str(args.scheduler).strip():
+        raise InputError(f"--scheduler must be a Dask scheduler address, got {args.scheduler!r}")
+    workers = _workers(args.workers)
+    print(f"balldem reproduce chapter4{' --quick' if args.quick else ''} -> {out}")
+    path, data = chapter4.run_series(out, quick=args.quick, scheduler=args.scheduler, workers=workers, log=print)
+    failed = [r["id"] for r in data["results"] if r["status"] != "ok"]
+    print(f"{data['wall_s']:.1f} s; report {path}" + (f"; FAILED: {', '.join(failed)}" if failed else ""))
+    return 1 if failed else 0

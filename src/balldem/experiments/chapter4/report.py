@@ -1,0 +1,260 @@
+"""The self-contained HTML report of the chapter-4 series (pictures embedded as PNG
+data, and written beside it): the strength table, the loci with the DEM points on the
+theory's curves, the flow vectors, the softening curve (docs/experiments/chapter4.md)."""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import math
+from pathlib import Path
+
+import numpy as np
+
+from balldem.experiments.chapter4 import num
+
+NAMES = {"fcc": "face-centred cubic (D′ = 2)", "bcc": "body-centred cubic (D′ = 1)", "bct": "body-centred tetragonal"}
+
+
+def _pct(v, digits=3):
+    v = num(v)
+    return "—" if not math.isfinite(v) else f"{100 * v:+.{digits}f} %"
+
+
+def _f(v, spec=".4f"):
+    v = num(v)
+    return "∞" if v == math.inf else ("—" if not math.isfinite(v) else format(v, spec))
+
+
+def _save(fig, out, name):
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    data = buf.getvalue()
+    (Path(out) / name).write_bytes(data)
+    return (f'<figure><img alt="{html.escape(name)}" src="data:image/png;base64,{base64.b64encode(data).decode()}">'
+            f'<figcaption>{html.escape(name)}</figcaption></figure>')
+
+
+def _ok(results, part):
+    return [r for r in results if r["status"] == "ok" and r["task"]["part"] == part]
+
+
+# ------------------------------------------------------------------ strength
+def strength_table(results):
+    rows = ["<table><tr><th>array</th><th>loading</th><th>μ</th><th>DEM peak σ1/σ3</th><th>at εzz (%)</th>"
+            "<th>theory (eq.)</th><th>DEM − theory</th><th>theory at the deformed geometry</th>"
+            "<th>DEM − corrected</th><th>half rate</th><th>dεxx/dεzz, dεyy/dεzz after the peak (4.10)</th>"
+            "<th>other solutions</th><th>mechanism</th></tr>"]
+    skip = {"exact", "exact_name", "friction", "dem_peak", "difference_from_exact", "corrected", "cosines_at_peak",
+            "difference_from_corrected", "peak_is_last_record", "dem_peak_szz_over_sxx", "principal_tilt_deg_at_peak"}
+    for r in _ok(results, "strength"):
+        t, th = r["task"], r["theory"]
+        name = t["packing"] + (f" D′={t['dprime']:g}" if t["dprime"] else "")
+        others = ", ".join(f"{k} {_f(v)}" for k, v in th.items() if k not in skip and not isinstance(v, (dict, bool)))
+        fl, ft = r["flow"], r["flow_theory"]
+        flow = f"{num(fl['dexx_dezz']):+.3f}, {num(fl['deyy_dezz']):+.3f}"
+        if ft:
+            flow += f" ({num(ft['dexx_dezz']):+.3f}, {num(ft['deyy_dezz']):+.3f})"
+        half = _pct(r["rate_check"].get("relative_change")) if r["rate_check"] else "not run"
+        rows.append(f"<tr><td>{name}</td><td>{t['loading']}</td><td>{t['friction']:g}</td><td>{_f(r['peak'])}</td>"
+                    f"<td>{_f(r['at_strain_pct'], '.3f')}</td><td>{_f(th['exact'])} ({html.escape(th['exact_name'])})</td>"
+                    f"<td>{_pct(th['difference_from_exact'])}</td><td>{_f(th['corrected'])}</td>"
+                    f"<td>{_pct(th['difference_from_corrected'])}</td><td>{half}</td><td>{flow}</td>"
+                    f"<td>{html.escape(others)}</td><td>{html.escape(r['note'])}</td></tr>")
+    rows.append("</table>")
+    return "\n".join(rows)
+
+
+# ------------------------------------------------------------------ loci
+def _groups(results):
+    g = {}
+    for r in _ok(results, "probe"):
+        t = r["task"]
+        g.setdefault((t["packing"], t["dprime"], t["friction"]), []).append(r)
+    for v in g.values():
+        v.sort(key=lambda r: r["task"]["omega_deg"])
+    return g
+
+
+def locus_table(results):
+    rows = ["<table><tr><th>array</th><th>ω asked (°)</th><th>ω measured</th><th>end</th><th>DEM r = τoct/σoct</th>"
+            "<th>theory r on the ray</th><th>DEM − theory</th><th>part of the locus</th><th>raw 4.25 ellipse r</th>"
+            "<th>DEM flow − normal (°)</th><th>theory flow (4.10) − normal (°)</th><th>DEM flow − theory flow (°)</th>"
+            "<th>half rate: r, flow angle</th><th>spin ωD/ε̇</th><th>sliding</th><th>p/σ₀</th></tr>"]
+    for (packing, dprime, mu), rs in _groups(results).items():
+        for r in rs:
+            pt, th, fl = r["point"], r["theory"], r["flow"]
+            rc = r["rate_check"]
+            half = (f"{_pct(rc['relative_change'])}, {_f(rc['half_rate_flow_angle_deg'], '+.2f')}°" if rc else "not run")
+            name = packing + (f" D′={dprime:g}" if dprime else "") + f", μ = {mu:g}"
+            rows.append(f"<tr><td>{name}</td><td>{r['task']['omega_deg']:g}</td><td>{_f(pt['omega_deg'], '.2f')}</td>"
+                        f"<td>{html.escape(pt['end'])}</td><td>{_f(pt['r'], '.5f')}</td><td>{_f(th['r'], '.5f')}</td>"
+                        f"<td>{_pct(th['difference'])}</td><td>{html.escape(th.get('part', ''))}</td>"
+                        f"<td>{_f(th.get('raw_ellipse_r'), '.5f')}</td>"
+                        f"<td>{_f(fl['angle_to_normal_deg'], '+.2f')}</td>"
+                        f"<td>{_f(th.get('flow_theory_angle_deg'), '+.2f')}</td>"
+                        f"<td>{_f(fl['angle_to_theory_flow_deg'], '+.2f')}</td><td>{half}</td>"
+                        f"<td>{_f(pt['spin_times_d_over_rate'], '.2g')}</td><td>{_f(pt['sliding_fraction'], '.2f')}</td>"
+                        f"<td>{_f(pt['mean_over_s0'], '.4f')}</td></tr>")
+    rows.append("</table>")
+    return "\n".join(rows)
+
+
+def _theory_axes(ax, packing, dprime, mu):
+    from balldem.experiments.sphere_loci import theory_curve
+
+    x, y, _, kind = theory_curve(packing, mu, dprime, num=721)
+    yield_part = kind != 2
+    ax.plot(np.where(yield_part, x, np.nan), np.where(yield_part, y, np.nan), "k-", lw=1.2,
+            label="theory: 4.25" + (" + the lateral contacts" if packing == "fcc" else ""))
+    if packing == "fcc":
+        ax.plot(np.where(kind == 2, x, np.nan), np.where(kind == 2, y, np.nan), "k:", lw=1, label="σz = 0 (no failure)")
+        rx, ry, _, _ = theory_curve(packing, mu, dprime, num=721, completed=False)
+        ax.plot(rx, ry, "--", color="0.6", lw=1, label="raw 4.25 ellipse (figs 4.4–4.6)")
+    s = 1.6
+    for vx, vy, lab in ((0, 1, "z"), (math.sqrt(0.75), -0.5, "y"), (-math.sqrt(0.75), -0.5, "x")):
+        ax.plot([0, s * 0.55 * vx], [0, s * 0.55 * vy], color="0.85", lw=0.8)
+        ax.text(s * 0.57 * vx, s * 0.57 * vy, lab, color="0.5", ha="center", va="center")
+    ax.plot([0], [0], "k+")
+    ax.set_aspect("equal")
+    ax.set_xlabel("X = √(3/2)(σy − σx)/I₁")
+    ax.set_ylabel("Y = (2σz − σy − σx)/(√2 I₁)")
+
+
+def locus_pictures(results, out):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    html_parts = []
+    for (packing, dprime, mu), rs in _groups(results).items():
+        tag = packing + ("" if dprime is None else f"_{dprime:g}")
+        for kind in ("locus", "flow"):
+            fig, ax = plt.subplots(figsize=(6.2, 6.2))
+            _theory_axes(ax, packing, dprime, mu)
+            for r in rs:
+                pt, th, fl = r["point"], r["theory"], r["flow"]
+                X, Y = num(pt["X"]), num(pt["Y"])
+                if kind == "locus":
+                    ax.plot(r["path"]["X"], r["path"]["Y"], "-", color="tab:blue", lw=0.5, alpha=0.5)
+                    ax.plot([X], [Y], "o" if r["peaked"] else "x", color="tab:red", ms=5)
+                elif r["peaked"] and "normal" in th:
+                    L = 0.12
+                    d = np.array([num(fl["dX"]), num(fl["dY"])])
+                    d = d / (np.linalg.norm(d) or 1.0)
+                    nx, ny = (num(v) for v in th["normal"])
+                    ax.annotate("", xy=(X + L * d[0], Y + L * d[1]), xytext=(X, Y),
+                                arrowprops=dict(arrowstyle="->", color="tab:red", lw=1.4))
+                    ax.annotate("", xy=(X + L * nx, Y + L * ny), xytext=(X, Y),
+                                arrowprops=dict(arrowstyle="->", color="0.4", lw=0.8, ls="--"))
+            if kind == "locus":
+                ax.plot([], [], "o", color="tab:red", label="DEM: peak of the probe")
+                ax.plot([], [], "-", color="tab:blue", lw=0.5, label="DEM stress paths")
+            else:
+                ax.plot([], [], "-", color="tab:red", label="DEM strain increment (projected along (1,1,1))")
+                ax.plot([], [], "--", color="0.4", label="normal to the theory's locus")
+            lim = 0.95 if packing == "fcc" else 0.55
+            ax.set_xlim(-lim, lim)
+            ax.set_ylim(-lim * (0.8 if packing == "fcc" else 1.0), lim * (1.05 if packing == "fcc" else 1.0))
+            ax.legend(fontsize=7, loc="lower left")
+            ax.set_title(f"{NAMES.get(packing, packing)}{'' if dprime is None else f' D′ = {dprime:g}'}, μ = {mu:g}: "
+                         + ("yield locus by stress probing" if kind == "locus" else "flow at failure"), fontsize=9)
+            html_parts.append(_save(fig, out, f"{kind}_{tag}.png"))
+    return "\n".join(html_parts)
+
+
+# ------------------------------------------------------------------ softening
+def softening_part(results, out):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from balldem.theory.orthorhombic import softening_curve
+
+    rs = sorted(_ok(results, "softening"), key=lambda r: r["task"]["dprime"])
+    if not rs:
+        return "<p>No softening run.</p>"
+    mu = rs[0]["task"]["friction"]
+    c = softening_curve(mu)
+    rows = ["<table><tr><th>D′</th><th>axial strain on the 4.12 path (%)</th><th>DEM peak σz/σx</th>"
+            "<th>4.25</th><th>DEM − theory</th><th>at the deformed geometry</th><th>DEM − corrected</th>"
+            "<th>half rate</th><th>mechanism</th></tr>"]
+    dp, ea, dem = [], [], []
+    for r in rs:
+        d = r["task"]["dprime"]
+        strain = float(np.interp(-d, -c.dprime, c.axial_strain)) * 100
+        th = r["theory"]
+        half = _pct(r["rate_check"].get("relative_change")) if r["rate_check"] else "not run"
+        rows.append(f"<tr><td>{d:g}</td><td>{strain:.2f}</td><td>{_f(r['peak'])}</td><td>{_f(th['exact'])}</td>"
+                    f"<td>{_pct(th['difference_from_exact'])}</td><td>{_f(th['corrected'])}</td>"
+                    f"<td>{_pct(th['difference_from_corrected'])}</td><td>{half}</td>"
+                    f"<td>{html.escape(r['note'])}</td></tr>")
+        dp.append(d)
+        ea.append(strain)
+        dem.append(num(r["peak"]))
+    rows.append("</table>")
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    a1.plot(c.dprime, c.stress_ratio, "k-", label="theory 4.25 (axisymmetric)")
+    a1.plot(dp, dem, "o", color="tab:red", label="DEM: each array's peak")
+    a1.set_xlabel("packing factor D′ = l²/n² (4.27)")
+    a1.set_ylabel("σz/σx at yield")
+    a1.invert_xaxis()
+    a1.legend(fontsize=8)
+    a2.plot(100 * c.axial_strain, c.stress_ratio, "k-", label="theory along the 4.10 path D′ = 2 → 2/3")
+    a2.plot(ea, dem, "o", color="tab:red", label="DEM peak of the array of that D′")
+    a2.set_xlabel("axial strain from D′ = 2 (natural, %)")
+    a2.set_ylabel("σz/σx at yield")
+    a2.legend(fontsize=8)
+    fig.suptitle(f"Softening of the body-centred tetragonal family (fig 4.12), μ = {mu:g}", fontsize=10)
+    return "\n".join(rows) + _save(fig, out, "softening.png")
+
+
+CSS = ("body{font-family:sans-serif;max-width:1400px;margin:auto;padding:1em}table{border-collapse:collapse;"
+       "font-size:12px;margin:1em 0}td,th{border:1px solid #bbb;padding:2px 5px}th{background:#eee}"
+       "figure{display:inline-block;margin:0.5em}img{max-width:640px}")
+
+
+def write(out, data):
+    """Write ``out/index.html``; returns its path."""
+    out = Path(out)
+    results = data["results"]
+    failed = [r for r in results if r["status"] != "ok"]
+    parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>Thesis chapter 4 reproduced</title>"
+             f"<style>{CSS}</style></head><body>",
+             "<h1>Thesis chapter 4 reproduced: regular sphere arrays in the distinct element method</h1>",
+             f"<p>{len(results)} runs{' (quick series)' if data['quick'] else ''}, {data['wall_s']:.1f} s wall-clock "
+             f"on {html.escape(data['info'].get('mode', ''))} ({html.escape(str(data['info'].get('workers')))} "
+             f"workers). {len(failed)} failed.</p>"]
+    if failed:
+        parts.append("<ul>" + "".join(f"<li>{html.escape(r['id'])}: {html.escape(r['error'])}</li>" for r in failed)
+                     + "</ul>")
+    parts += ["<h2>1. Strength: array × loading × μ</h2>",
+              "<p>Peak principal stress ratio σ1/σ3 in the periodic cell (docs/experiments/sphere_arrays.md), "
+              "beside the chapter-3/4 theory for the simulated mechanism, and the theory at the deformed geometry "
+              "of the peak (the finite-strain correction). The mechanism column names what the array did.</p>",
+              strength_table(results),
+              "<h2>2. Yield loci on the deviatoric plane by stress probing</h2>",
+              "<p>Constant mean stress, constant Lode angle ω (from the projected z axis towards y), the minor axis "
+              "extended at I = 10⁻⁴, shear stresses held at 0 (sphere_loci.py). r = τoct/σoct of the peak, against "
+              "the theory's locus on the ray through the measured point. The fcc locus is the 4.25 ellipse on the arc "
+              "θ ∈ [−30°, 30°] where its lateral gaps T, U may open, completed by the segments along which the "
+              "lateral contacts carry load (derived in sphere_loci.py); the raw ellipse (figs 4.4–4.6) leaves the "
+              "isotropic point outside at μ = 0.3.</p>",
+              locus_table(results),
+              "<h2>3. Flow directions at failure</h2>",
+              "<p>The cell's strain increment from the peak over the next 0.02 % of the minor axis's extension, "
+              "projected along (1, 1, 1), against the outward normal to the theory's locus and against the 4.10 "
+              "strain increment of the theory's mechanism at that point.</p>",
+              locus_pictures(results, out),
+              "<h2>4. Softening of the body-centred tetragonal family (fig 4.12)</h2>",
+              softening_part(results, out),
+              "</body></html>"]
+    path = out / "index.html"
+    path.write_text("\n".join(parts), encoding="utf-8")
+    return path
