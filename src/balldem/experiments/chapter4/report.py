@@ -104,7 +104,7 @@ def locus_table(results):
     return "\n".join(rows)
 
 
-def _theory_axes(ax, packing, dprime, mu):
+def _theory_axes(ax, packing, dprime, mu, lim):
     from balldem.experiments.sphere_loci import theory_curve
 
     x, y, _, kind = theory_curve(packing, mu, dprime, num=721)
@@ -115,10 +115,10 @@ def _theory_axes(ax, packing, dprime, mu):
         ax.plot(np.where(kind == 2, x, np.nan), np.where(kind == 2, y, np.nan), "k:", lw=1, label="σz = 0 (no failure)")
         rx, ry, _, _ = theory_curve(packing, mu, dprime, num=721, completed=False)
         ax.plot(rx, ry, "--", color="0.6", lw=1, label="raw 4.25 ellipse (figs 4.4–4.6)")
-    s = 1.6
+    s = 0.85 * lim
     for vx, vy, lab in ((0, 1, "z"), (math.sqrt(0.75), -0.5, "y"), (-math.sqrt(0.75), -0.5, "x")):
-        ax.plot([0, s * 0.55 * vx], [0, s * 0.55 * vy], color="0.85", lw=0.8)
-        ax.text(s * 0.57 * vx, s * 0.57 * vy, lab, color="0.5", ha="center", va="center")
+        ax.plot([0, s * vx], [0, s * vy], color="0.85", lw=0.8)
+        ax.text(1.04 * s * vx, 1.04 * s * vy, lab, color="0.5", ha="center", va="center", clip_on=True)
     ax.plot([0], [0], "k+")
     ax.set_aspect("equal")
     ax.set_xlabel("X = √(3/2)(σy − σx)/I₁")
@@ -136,7 +136,8 @@ def locus_pictures(results, out):
         tag = packing + ("" if dprime is None else f"_{dprime:g}")
         for kind in ("locus", "flow"):
             fig, ax = plt.subplots(figsize=(6.2, 6.2))
-            _theory_axes(ax, packing, dprime, mu)
+            lim = 0.95 if packing == "fcc" else 0.55
+            _theory_axes(ax, packing, dprime, mu, lim)
             for r in rs:
                 pt, th, fl = r["point"], r["theory"], r["flow"]
                 X, Y = num(pt["X"]), num(pt["Y"])
@@ -158,7 +159,6 @@ def locus_pictures(results, out):
             else:
                 ax.plot([], [], "-", color="tab:red", label="DEM strain increment (projected along (1,1,1))")
                 ax.plot([], [], "--", color="0.4", label="normal to the theory's locus")
-            lim = 0.95 if packing == "fcc" else 0.55
             ax.set_xlim(-lim, lim)
             ax.set_ylim(-lim * (0.8 if packing == "fcc" else 1.0), lim * (1.05 if packing == "fcc" else 1.0))
             ax.legend(fontsize=7, loc="lower left")
