@@ -23,6 +23,8 @@ import math
 import time
 from pathlib import Path
 
+from balldem.experiments.chapter4.values import num  # noqa: F401  (part of this package's interface)
+
 #: (packing, loading, dprime) of the strength table (as examples/sphere_arrays_table.py)
 STRENGTH_SERIES = [("fcc", "axisymmetric", None), ("fcc", "plane-strain", None), ("bcc", "axisymmetric", None),
                    ("bcc", "plane-strain", None), ("bct", "axisymmetric", 1.5), ("bct", "plane-strain", 1.5),
@@ -79,11 +81,6 @@ def _clean(obj):
     if isinstance(obj, np.bool_):
         return bool(obj)
     return obj
-
-
-def num(v):
-    """A number from results.json (non-finite ones are stored as strings)."""
-    return float(v) if isinstance(v, (int, float, str)) and not isinstance(v, bool) else float("nan")
 
 
 def mechanism_note(r):

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from balldem.experiments.chapter4 import num
+from balldem.experiments.chapter4.values import num
 
 NAMES = {"fcc": "face-centred cubic (D′ = 2)", "bcc": "body-centred cubic (D′ = 1)", "bct": "body-centred tetragonal"}
 
