@@ -36,13 +36,12 @@ Strains are measured from a reference cell h₀ (the first cell, or the cell whe
 
 from __future__ import annotations
 
-import math
-import numbers
 from typing import NamedTuple
 
 import numpy as np
 
 from balldem.errors import InputError
+from balldem.model.cellcontrol import check_control
 from balldem.spheres.cellkernels import (
     C_K0, C_S0, C_WITHIN, COMPONENTS, NCOMP, NSTATUS, NSUMS, STRAIN_RATE, STRESS, face_widths, update_shift,
 )
@@ -71,15 +70,6 @@ class CellKernel(NamedTuple):
     sums: np.ndarray  # (threads, NSUMS)
     status: np.ndarray  # (NSTATUS,)
     shift: np.ndarray  # (27, 3) the image table h·k
-
-
-def _real(name, value, *, positive=False):
-    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not math.isfinite(value):
-        raise InputError(argument=name, reason=f"must be a real number, got {value!r}")
-    value = float(value)
-    if positive and not value > 0:
-        raise InputError(argument=name, reason=f"must be positive, got {value!r}")
-    return value
 
 
 class SphereCell:
@@ -112,40 +102,10 @@ class SphereCell:
         strain rate 0.  Checks everything before it changes anything."""
         if not self.active:
             raise InputError("the model has no periodic cell: make it with Model(lx, ly, lz, periodic=True)")
-        stress = {} if stress is None else stress
-        strain_rate = {} if strain_rate is None else strain_rate
-        for arg, given in (("stress", stress), ("strain_rate", strain_rate)):
-            if not isinstance(given, dict):
-                raise InputError(argument=arg, reason=f"must map components {', '.join(COMPONENTS)} to numbers, "
-                                 f"got {given!r}")
-            for key in given:
-                if key not in COMPONENTS:
-                    raise InputError(argument=arg, reason=f"has component {key!r}; expected one of "
-                                     f"{', '.join(COMPONENTS)}")
-        both = set(stress) & set(strain_rate)
-        if both:
-            raise InputError(argument="stress", reason=f"component {sorted(both)[0]} is given both a stress and a "
-                             "strain rate; a component holds one or the other")
-        mode = np.full(NCOMP, STRAIN_RATE, np.int64)
-        target = np.zeros(NCOMP)
-        for c, name in enumerate(COMPONENTS):
-            if name in stress:
-                mode[c] = STRESS
-                target[c] = _real(f"stress[{name!r}]", stress[name])
-            elif name in strain_rate:
-                target[c] = _real(f"strain_rate[{name!r}]", strain_rate[name])
-        gain = _real("gain", gain, positive=True)
-        if not gain < 1.0:
-            raise InputError(argument="gain", reason=f"must be below 1 (a fraction of the error removed per step), "
-                             f"got {gain!r}")
-        cap = None if max_strain_rate is None else _real("max_strain_rate", max_strain_rate, positive=True)
-        tol = _real("tolerance", tolerance, positive=True)
-        if isinstance(window, bool) or not isinstance(window, numbers.Integral) or window < 1:
-            raise InputError(argument="window", reason=f"must be a positive whole number of cycles, got {window!r}")
-        scale = None if stress_scale is None else _real("stress_scale", stress_scale, positive=True)
-        if scale is None and (mode == STRESS).any() and not np.abs(target[mode == STRESS]).max() > 0:
-            raise InputError(argument="stress_scale", reason="is needed when every held stress is 0 (the "
-                             "tolerance is a fraction of it)")
+        ctl = check_control(COMPONENTS, stress, strain_rate, gain, max_strain_rate, tolerance, window, stress_scale)
+        mode = np.where(ctl.held, STRESS, STRAIN_RATE).astype(np.int64)
+        target, gain, cap = ctl.target, ctl.gain, ctl.max_strain_rate
+        tol, window, scale = ctl.tolerance, ctl.window, ctl.stress_scale
         self.mode, self.target, self.gain, self.max_strain_rate = mode, target, gain, cap
         self.tolerance, self.window, self.stress_scale = tol, int(window), scale
         self.status[C_WITHIN] = 0.0
