@@ -26,7 +26,7 @@ from numba import njit
 
 from balldem.kernels.contact2d import pair_contact
 from balldem.kernels.layout import E_CONTACT_DAMPING, E_FRICTION, RADIUS, SPIN, VX, VY, X, X_REF, Y, Y_REF
-from balldem.kernels.neighbours2d import carry_pair_values
+from balldem.kernels.neighbours2d import bin_order, carry_pair_values
 
 #: the component modes of the mixed control
 STRAIN_RATE, STRESS = 0, 1
@@ -96,24 +96,25 @@ def _grid(n, D, h, n1, n2):
     i10 = -h[1, 0] / det
     i11 = h[0, 0] / det
     cell_of = np.empty(n, np.int64)
-    counts = np.zeros(n1 * n2 + 1, np.int64)
     for i in range(n):
         s1 = i00 * D[X, i] + i01 * D[Y, i]
         s2 = i10 * D[X, i] + i11 * D[Y, i]
         b1 = min(max(int(s1 * n1), 0), n1 - 1)
         b2 = min(max(int(s2 * n2), 0), n2 - 1)
-        c = b2 * n1 + b1
-        cell_of[i] = c
-        counts[c + 1] += 1
-    for c in range(n1 * n2):
-        counts[c + 1] += counts[c]
-    fill = counts[:-1].copy()
-    order = np.empty(n, np.int32)
-    for i in range(n):
-        c = cell_of[i]
-        order[fill[c]] = i
-        fill[c] += 1
+        cell_of[i] = b2 * n1 + b1
+    counts, order = bin_order(cell_of, n1 * n2)
     return cell_of, counts, order
+
+
+@njit(cache=True, inline="always")
+def _wrap_bin(g, nbins):
+    """Bin g of a periodic row of ``nbins`` (g may be −1 or nbins) and the image it is
+    reached through (−1, 0, 1)."""
+    if g < 0:
+        return g + nbins, -1
+    if g >= nbins:
+        return g - nbins, 1
+    return g, 0
 
 
 @njit(cache=True)
@@ -129,23 +130,9 @@ def _scan(n, D, h, skin, n1, n2, cell_of, cell_start, order, start, pj, image, f
         b2 = c // n1
         m = start[i] if fill else 0
         for o2 in range(-1, 2):
-            g2 = b2 + o2
-            k2 = 0
-            if g2 < 0:
-                g2 += n2
-                k2 = -1
-            elif g2 >= n2:
-                g2 -= n2
-                k2 = 1
+            g2, k2 = _wrap_bin(b2 + o2, n2)
             for o1 in range(-1, 2):
-                g1 = b1 + o1
-                k1 = 0
-                if g1 < 0:
-                    g1 += n1
-                    k1 = -1
-                elif g1 >= n1:
-                    g1 -= n1
-                    k1 = 1
+                g1, k1 = _wrap_bin(b1 + o1, n1)
                 g = g2 * n1 + g1
                 for q in range(cell_start[g], cell_start[g + 1]):
                     j = order[q]

@@ -46,14 +46,23 @@ def _cell_grid(n, D, skin):
                 break
         cs *= 1.5
     cell_of = np.empty(n, np.int64)
-    counts = np.zeros(ncx * ncy + 1, np.int64)
     for i in range(n):
         cx = int((D[X, i] - xmin) / cs)
         cy = int((D[Y, i] - ymin) / cs)
-        c = cy * ncx + cx
-        cell_of[i] = c
-        counts[c + 1] += 1
-    for c in range(ncx * ncy):
+        cell_of[i] = cy * ncx + cx
+    counts, order = bin_order(cell_of, ncx * ncy)
+    return cell_of, counts, order, ncx, ncy
+
+
+@njit(cache=True)
+def bin_order(cell_of, ncells):
+    """Counting sort of the discs by grid bin: (start of each bin's run, with the
+    total at the end, and the discs in bin order, stable within a bin)."""
+    n = cell_of.shape[0]
+    counts = np.zeros(ncells + 1, np.int64)
+    for i in range(n):
+        counts[cell_of[i] + 1] += 1
+    for c in range(ncells):
         counts[c + 1] += counts[c]
     fill = counts[:-1].copy()
     order = np.empty(n, np.int32)
@@ -61,7 +70,7 @@ def _cell_grid(n, D, skin):
         c = cell_of[i]
         order[fill[c]] = i
         fill[c] += 1
-    return cell_of, counts, order, ncx, ncy
+    return counts, order
 
 
 @njit(cache=True)
