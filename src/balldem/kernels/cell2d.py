@@ -107,9 +107,9 @@ def _grid(n, D, h, n1, n2):
 
 
 @njit(cache=True, inline="always")
-def _wrap_bin(g, nbins):
+def wrap_bin(g, nbins):
     """Bin g of a periodic row of ``nbins`` (g may be −1 or nbins) and the image it is
-    reached through (−1, 0, 1)."""
+    reached through (−1, 0, 1); also the placement's grid (:mod:`balldem.kernels.placement2d`)."""
     if g < 0:
         return g + nbins, -1
     if g >= nbins:
@@ -130,9 +130,9 @@ def _scan(n, D, h, skin, n1, n2, cell_of, cell_start, order, start, pj, image, f
         b2 = c // n1
         m = start[i] if fill else 0
         for o2 in range(-1, 2):
-            g2, k2 = _wrap_bin(b2 + o2, n2)
+            g2, k2 = wrap_bin(b2 + o2, n2)
             for o1 in range(-1, 2):
-                g1, k1 = _wrap_bin(b1 + o1, n1)
+                g1, k1 = wrap_bin(b1 + o1, n1)
                 g = g2 * n1 + g1
                 for q in range(cell_start[g], cell_start[g + 1]):
                     j = order[q]

@@ -15,6 +15,8 @@ linked-list cell method).  The random numbers come from the caller, two per try
 import numpy as np
 from numba import njit
 
+from balldem.kernels.cell2d import wrap_bin
+
 #: statuses of :func:`place_discs`
 DONE = 0
 NEED_RANDOM = 1
@@ -162,23 +164,9 @@ def fits_periodic(s1, s2, r, ps1, ps2, pr, head, nxt, n1, n2, h00, h01, h10, h11
     b1 = min(max(int(s1 * n1), 0), n1 - 1)
     b2 = min(max(int(s2 * n2), 0), n2 - 1)
     for o2 in range(-1, 2):
-        c2 = b2 + o2
-        k2 = 0.0
-        while c2 < 0:
-            c2 += n2
-            k2 -= 1.0
-        while c2 >= n2:
-            c2 -= n2
-            k2 += 1.0
+        c2, k2 = wrap_bin(b2 + o2, n2)
         for o1 in range(-1, 2):
-            c1 = b1 + o1
-            k1 = 0.0
-            while c1 < 0:
-                c1 += n1
-                k1 -= 1.0
-            while c1 >= n1:
-                c1 -= n1
-                k1 += 1.0
+            c1, k1 = wrap_bin(b1 + o1, n1)
             j = head[c2 * n1 + c1]
             while j >= 0:
                 d1 = ps1[j] + k1 - s1
@@ -243,23 +231,9 @@ def min_gap_periodic(s1, s2, r, n1, n2, h00, h01, h10, h11):
         b1 = min(max(int(s1[i] * n1), 0), n1 - 1)
         b2 = min(max(int(s2[i] * n2), 0), n2 - 1)
         for o2 in range(-1, 2):
-            c2 = b2 + o2
-            k2 = 0.0
-            while c2 < 0:
-                c2 += n2
-                k2 -= 1.0
-            while c2 >= n2:
-                c2 -= n2
-                k2 += 1.0
+            c2, k2 = wrap_bin(b2 + o2, n2)
             for o1 in range(-1, 2):
-                c1 = b1 + o1
-                k1 = 0.0
-                while c1 < 0:
-                    c1 += n1
-                    k1 -= 1.0
-                while c1 >= n1:
-                    c1 -= n1
-                    k1 += 1.0
+                c1, k1 = wrap_bin(b1 + o1, n1)
                 j = head[c2 * n1 + c1]
                 while j >= 0:
                     if j > i:
