@@ -45,6 +45,9 @@ def state_dict(m):
         "wall_names": list(w.names), "wall_types": list(w.type_numbers), "stale": c.stale, "rebuilds": c.rebuilds,
         "sorted": s.sorted, "n": n, "cell": m.cell.state_meta(),
     }
+    if m.boundary is not None:
+        arrays.update(m.boundary.state_arrays())
+        meta["boundary"] = m.boundary.state_meta()
     return arrays, meta
 
 
@@ -86,6 +89,10 @@ def from_state_dict(cls, arrays, meta):
         from balldem.spheres.cell import SphereCell
 
         m.cell = SphereCell.from_state(arrays, meta["cell"])
+    if "boundary" in meta:
+        from balldem.spheres.boundary import SphereBoundary
+
+        m.boundary = SphereBoundary.from_state(arrays, meta["boundary"], n, len(w.names))
     return m
 
 

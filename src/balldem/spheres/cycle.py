@@ -28,12 +28,13 @@ Python rebuilds and calls again; nothing is allocated per cycle.
 import numpy as np
 from numba import njit, prange
 
+from balldem.spheres.boundarykernels import boundary_forces
 from balldem.spheres.cellkernels import (
     C_K0, NCOMP, STIFFNESS_EVERY, STRESS, affine_since_build, cell_control, cell_pairs_range,
 )
 from balldem.spheres.contact import sphere_pairs_range, sphere_walls
 from balldem.spheres.layout import (
-    AFX, AFY, AFZ, E_CELL_WORK, E_GLOBAL_DAMPING, FIX_SPIN, FIX_X, FIX_Y, FIX_Z, FX, FY, FZ, INV_INERTIA, INV_MASS, MX, MY, MZ,
+    AFX, AFY, AFZ, E_CELL_WORK, E_GLOBAL_DAMPING, E_WALL_WORK, FIX_SPIN, FIX_X, FIX_Y, FIX_Z, FX, FY, FZ, INV_INERTIA, INV_MASS, MX, MY, MZ,
     NEEDS_REBUILD, NOT_FINITE, OK, OUTSIDE, OVERLAP_TOO_LARGE, TOO_FAST, VX, VY, VZ, W_FX, W_FY, W_FZ, W_NX, W_NY, W_NZ, W_PX,
     W_PX_REF, W_PY, W_PY_REF, W_PZ, W_PZ_REF, W_VX, W_VY, W_VZ, WX, WY, WZ, X, X_REF, Y, Y_REF, Z, Z_REF,
 )
@@ -173,7 +174,7 @@ def motion_range(i0, i1, D, fix, F, dt, c1, c2, alpha, local, gx, gy, gz, track_
 
 
 @njit(cache=True, parallel=True, boundscheck=False, error_model="numpy")
-def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work, cell):
+def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work, cell, boundary):
     """Run up to ``ncycles`` cycles; returns (cycles done, status).
 
     Bundles (NamedTuples of :mod:`balldem.spheres.stepper`): ``spheres`` (D, type
@@ -182,7 +183,10 @@ def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work, cell):
     and their records), ``materials`` (the pair tables), ``motion`` (Δt, damping,
     gravity, skin, limits), ``work`` (per-chunk force buffers, energy, info), ``cell``
     (the periodic cell and its mixed controller, :class:`balldem.spheres.cell.CellKernel`;
-    inactive unless the model is periodic in all three directions).
+    inactive unless the model is periodic in all three directions), ``boundary``
+    (the stress-controlled boundary spheres, :class:`balldem.spheres.boundary.SphereBoundaryKernel`:
+    their forces are added after the contact pass, from the current dimensions, and
+    their work F·v at mid-step goes to the wall-work account).
     ``work.info[0]`` receives the offending sphere or pair of an instability.
 
     The cell at rest (no component held or moving) runs the fixed box's pair kernel
@@ -253,6 +257,18 @@ def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work, cell):
         if walls.sphere.shape[0] > 0:
             sphere_walls(D, dtype, walls.type_index, WL, walls.sphere, walls.wall, walls.P, KN, KS, MU, COH, dt,
                          motion.beta, F[0], energy[0], track, motion.overlap_limit, bad[0:1])
+        # the stress-controlled boundary spheres (thesis 7.3.2 in 3-D, :mod:`balldem.spheres.boundary`)
+        if boundary.active:
+            boundary_forces(D, boundary.entries, boundary.face_start, boundary.ref, boundary.base,
+                            boundary.normals, boundary.shares,
+                            boundary.stress, boundary.axis, WL, boundary.platens, boundary.inset, boundary.d,
+                            boundary.widths, F[0], boundary.force)
+            if track:
+                for e in range(boundary.entries.shape[0]):
+                    i = boundary.entries[e]
+                    boundary.vold[e, 0] = D[VX, i]
+                    boundary.vold[e, 1] = D[VY, i]
+                    boundary.vold[e, 2] = D[VZ, i]
         # the periodic cell's controller: L of the coming step from this cycle's stress
         if moving:
             wcell = cell_control(cell, nt, dt, new_k)
@@ -275,6 +291,16 @@ def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work, cell):
             dm = max(dm, dmax[t])
             if track:
                 energy[t, E_GLOBAL_DAMPING] += eg[t]
+        if boundary.active and track:
+            # the boundary's work on the spheres, F · v(t) Δt with v(t) the mean of the half steps
+            wb = 0.0
+            for e in range(boundary.entries.shape[0]):
+                i = boundary.entries[e]
+                wb += (boundary.force[e, 0] * (boundary.vold[e, 0] + D[VX, i])
+                       + boundary.force[e, 1] * (boundary.vold[e, 1] + D[VY, i])
+                       + boundary.force[e, 2] * (boundary.vold[e, 2] + D[VZ, i])) * 0.5 * dt
+            energy[0, E_WALL_WORK] += wb
+            boundary.work[0] += wb
         for t in range(nt):
             if bad[t] != 0:
                 info[0] = bad[t]

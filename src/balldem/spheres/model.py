@@ -128,6 +128,7 @@ class Model:
         self._info = np.zeros(2)
         self._shift = shift_table(self.periodic_lengths)
         self.cell = SphereCell(self.lx, self.ly, self.lz, active=all(self.periodic))
+        self.boundary = None  # stress-controlled boundary spheres (:mod:`balldem.spheres.boundary`)
 
     # ------------------------------------------------------------------ geometry
     @property
@@ -332,6 +333,37 @@ class Model:
 
     def set_wall_velocity(self, name, velocity):
         self.walls_table.set_velocity(name, velocity)
+
+    # ------------------------------------------------------------------ stress-controlled boundary
+    def set_boundary(self, spheres, stress, axis="z", sides=4, angle=0.0, platens=None, tolerance=None):
+        """Stress-controlled boundary spheres on the lateral surface of a prismatic
+        sample along ``axis`` (BALL's constrained discs, thesis 7.3.2, in 3-D): the
+        faces of a ``sides``-gon at ``angle`` carry the lateral stress ``stress`` (σ3,
+        compression positive) over the centre-line area w_k·H, shared equally by each
+        face's spheres; ``platens`` = (bottom, top) wall names define H
+        (:mod:`balldem.spheres.boundary`).  Replaces any boundary before."""
+        from balldem.spheres.boundary import SphereBoundary
+
+        self.boundary = SphereBoundary.build(self, spheres, stress, axis=axis, sides=sides, angle=angle,
+                                             platens=platens, tolerance=tolerance)
+
+    def set_boundary_stress(self, stress):
+        """Change the lateral stress σ3 of the boundary (compression positive)."""
+        if self.boundary is None:
+            raise InputError(argument="stress", reason="(boundary) cannot be set: there is no boundary; use "
+                             "set_boundary first")
+        self.boundary.stress = real("stress", stress, nonnegative=True)
+
+    def clear_boundary(self):
+        """Remove the stress-controlled boundary (its spheres become free spheres)."""
+        self.boundary = None
+
+    def boundary_dimensions(self):
+        """The boundary's height, cross-section area, volume A·H, face distances,
+        widths and forces now (:meth:`balldem.spheres.boundary.SphereBoundary.dimensions`)."""
+        if self.boundary is None:
+            raise InputError(argument="boundary", reason="is not set; use set_boundary first")
+        return self.boundary.dimensions(self)
 
     # ------------------------------------------------------------------ controls
     @property

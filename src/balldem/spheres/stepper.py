@@ -20,6 +20,7 @@ import numpy as np
 from balldem.errors import InputError, InstabilityError, WorkingSpaceError
 from balldem.kernels.neighbours2d import balanced_chunks
 from balldem.spheres import layout as L
+from balldem.spheres.boundary import SphereBoundary
 from balldem.spheres.contact import NQ, PB
 from balldem.spheres.cycle import run_cycles
 from balldem.spheres.state import PairKernel, WallKernel
@@ -83,6 +84,7 @@ class Stepper:
         self._SK = None
         self._W = None  # the blocked pair kernel's scratch
         self._WK = None
+        self._no_boundary = SphereBoundary.inactive()
 
     def rebuild(self):
         m = self.m
@@ -92,6 +94,8 @@ class Stepper:
             if np.any(perm != np.arange(s.n)):
                 s.permute(perm)
                 c.permute(perm)
+                if m.boundary is not None:
+                    m.boundary.permute(perm)
             s.sorted = True
         if m.cell.active:
             c.rebuild_cell(s.n, s.D, m.walls_table.data, m.skin_length(), m.cell.h)
@@ -157,8 +161,9 @@ class Stepper:
             work = WorkKernel(self.F, m.energy_accumulators, m._info, *self.scratch())
             walls = WallKernel(m.walls_table.data, self.wall_types, c.wall_sphere, c.wall_index, c.wall_P)
             cell = m.cell.kernel(m.threads, dt, rmin, m.cycles)
+            boundary = m.boundary.kernel() if m.boundary is not None else self._no_boundary
             ran, status = run_cycles(ncycles - done, s.kernel(), self.pairs(), walls, self.tables, motion, work,
-                                     cell)
+                                     cell, boundary)
             done += ran
             m.cycles += ran
             if status == L.NEEDS_REBUILD:
