@@ -1,0 +1,230 @@
+"""A finite face-centred cubic sample in a triaxial test, like Rowe's (1962) steel-sphere
+tests and PFC3D's FCC triaxial verification (issue 13, point 4, last bullet;
+docs/experiments/sphere_triaxial.md).
+
+The sample: the face-centred cubic array in Dantu's orientation (thesis 3.28; the
+body-centred tetragonal array of D′ = 2, :mod:`balldem.experiments.sphere_arrays`), the
+axis z along a cube axis, built in layers of spacing D/√2: odd layers ("A") are square
+N × N grids of side D, even layers ("B") the (N − 1) × (N − 1) grids over their hollows.
+The cross-section is **square**, not octagonal: in this orientation the lateral faces
+x = const, y = const are (100)-type rows of the A layers, loaded along the lattice's
+lateral contacts, as the theory assumes; an octagon's diagonal faces would cut the
+array along (110)-type rows, where the boundary force acts at 45° to every lateral
+contact, a boundary the theory does not contain (an octagon is possible with the
+facility, ``sides=8``, but it is not the test of 3.28).
+
+The lateral surface: the outermost spheres of the A layers are stress-controlled
+boundary spheres (:mod:`balldem.spheres.boundary`, four faces, σ3 over the centre-line
+area) — the B layers' outer spheres lie D/2 inside the faces and carry none, as a
+membrane would touch them only after the A spheres had moved in.  The platens are
+plane walls normal to z (friction ``platen_friction``, default 0: lubricated ends).
+
+The test: isotropic consolidation to σ1 = σ3 = ``stress`` (the top platen servo-moved in
+Python between chunks of 20 cycles, v = −v_max·clip(2(σ0 − F/A)/σ0)), then axial
+compression by the top platen at the quasi-static rate ε̇ = I/(D √(ρ/σ0)) (inertial
+number I, as the periodic test :mod:`balldem.experiments.sphere_arrays`) with σ3 held
+by the boundary, until ``max_axial_strain`` per cent or the ratio has fallen to half its
+peak.
+
+Conventions: σ1 is the Love–Weber stress σ_zz of the sphere–sphere contacts (thesis
+4.13) over the boundary's centre-line prism V = A·H
+(:meth:`balldem.spheres.Model.boundary_dimensions`) — the stress of the array, which
+the theory is about; it equals the platen force over the cross-section, F/A
+(``platen_ratio``), to the platens' overlap (10⁻⁴).  The contacts' lateral stresses over
+the same V are σ3 in equilibrium (``lw_xx``, ``lw_yy``; the facility's definition).
+The Love–Weber σ_zz with the platen contacts included (``lw_zz_with_platens``) is
+larger by (H + D)/H: the platen contacts' arms reach a radius beyond the centre-line
+prism, so it is not the array's stress.  R = σ1/σ3; strains are those of the platen gap
+from the consolidated state, compression positive, in per cent; ``spin`` the mean
+spin of the spheres.  Theory: Rowe's and Dantu's 2(1 + μ)/(1 − μ) (thesis 3.28,
+:func:`balldem.theory.classical.dantu_fcc`).
+
+**Rolling.**  The theory's mechanism is sliding on the inclined contacts without
+rotation, which the infinite lattice has by symmetry.  A finite sample's spheres at the
+free lateral surface and at frictionless platens can roll instead, and do: with free
+spins the peak at μ = 0.3 is 16 % below 3.28 (at μ = 0, with no friction to escape,
+0.4 % below).  ``fix_spin=True`` holds every sphere's spin at zero (the theory's
+kinematics, as ``fix_spin`` of the periodic test); the peak is then within 1 % of 3.28.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from balldem.errors import InputError
+
+RECORD_DTYPE = np.dtype([("cycle", "i8"), ("axial_strain_pct", "f8"), ("sigma1", "f8"), ("sigma3", "f8"),
+                         ("ratio", "f8"), ("platen_ratio", "f8"), ("lw_xx", "f8"), ("lw_yy", "f8"),
+                         ("lw_zz_with_platens", "f8"), ("sliding", "f8"), ("spin", "f8")])
+
+
+@dataclass
+class FiniteSampleResult:
+    parameters: dict
+    record: np.ndarray
+    peak_stress_ratio: float
+    peak_axial_strain_pct: float
+    theory: float
+    difference: float
+    consolidation_cycles: int
+    consolidated_love_weber: list
+    strain_rate: float
+    spheres: int
+    boundary_spheres: int
+    seconds: float
+    model: object = field(default=None, repr=False)
+
+    def summary(self):
+        return {k: v for k, v in asdict(self).items() if k not in ("record", "model")}
+
+
+def fcc_sample(n, layers, diameter):
+    """Centres of the square FCC sample (Dantu's orientation, z up): A layers N × N,
+    B layers (N − 1) × (N − 1), ``layers`` of them (odd: A at both ends), spacing
+    D/√2, the first A sphere at (D, D, D).  Returns x, y, z, is_A."""
+    h = diameter / math.sqrt(2.0)
+    xs, ys, zs, a = [], [], [], []
+    for k in range(layers):
+        m = n if k % 2 == 0 else n - 1
+        off = 0.0 if k % 2 == 0 else 0.5 * diameter
+        i, j = np.meshgrid(np.arange(m), np.arange(m), indexing="ij")
+        xs.append(diameter + off + i.ravel() * diameter)
+        ys.append(diameter + off + j.ravel() * diameter)
+        zs.append(np.full(m * m, diameter + k * h))
+        a.append(np.full(m * m, k % 2 == 0))
+    return np.concatenate(xs), np.concatenate(ys), np.concatenate(zs), np.concatenate(a)
+
+
+def _check(name, v, positive=True):
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or \
+            not (v > 0 if positive else v >= 0):
+        raise InputError(argument=name, reason=f"must be a {'positive' if positive else 'non-negative'} number, "
+                         f"got {v!r}")
+    return float(v)
+
+
+def finite_sample(friction=0.3, *, n=5, layers=9, diameter=1.0, density=1.0, stress=1.0, stiffness_ratio=1e4,
+                  platen_friction=0.0, inertial_number=1e-4, max_axial_strain=1.0, local_damping=0.7,
+                  fraction=0.1, records=200, fix_spin=False, picture=None, keep_model=False):
+    """Run the finite FCC triaxial test (module docstring); returns a :class:`FiniteSampleResult`
+    whose ``peak_stress_ratio`` is compared with ``theory`` = 2(1 + μ)/(1 − μ)."""
+    from balldem.spheres import Model
+    from balldem.theory.classical import dantu_fcc
+
+    t0 = time.perf_counter()
+    mu = _check("friction", friction, positive=False)
+    if mu >= 1.0:
+        raise InputError(argument="friction", reason=f"must be below 1 (2(1 + μ)/(1 − μ) is finite), got {mu}")
+    for name, v in (("n", n), ("layers", layers), ("records", records)):
+        if isinstance(v, bool) or not isinstance(v, int) or v < (3 if name != "records" else 1):
+            raise InputError(argument=name, reason=f"must be an integer ≥ {3 if name != 'records' else 1}, got {v!r}")
+    if layers % 2 == 0:
+        raise InputError(argument="layers", reason=f"must be odd (A layers at both platens), got {layers}")
+    d = _check("diameter", diameter)
+    rho = _check("density", density)
+    s0 = _check("stress", stress)
+    kappa = _check("stiffness_ratio", stiffness_ratio)
+    mu_p = _check("platen_friction", platen_friction, positive=False)
+    inum = _check("inertial_number", inertial_number)
+    emax = _check("max_axial_strain", max_axial_strain)
+    x, y, z, is_a = fcc_sample(n, layers, d * (1.0 - 1e-5))
+    x += 2.0 * d  # room for the sample to bulge (the box bounds nothing: bounded=False)
+    y += 2.0 * d
+    h = d / math.sqrt(2.0)
+    lx = (n + 5) * d
+    lz = (layers - 1) * h + 2.0 * d
+    m = Model(lx, lx, lz, bounded=False)
+    kn = kappa * s0 * d
+    m.set_type(1, radius=0.5 * d, density=rho, normal_stiffness=kn, shear_stiffness=kn, friction=mu)
+    m.set_type(2, normal_stiffness=kn, shear_stiffness=kn, friction=mu_p)
+    nums = m.create_spheres(x, y, z, 1)
+    if fix_spin:
+        m.fix(nums, spin=True)
+    zb, zt = float(z.min()) - 0.5 * d, float(z.max()) + 0.5 * d
+    m.define_wall("bottom", (0, 0, zb), (0, 0, 1), type=2)
+    m.define_wall("top", (0, 0, zt), (0, 0, -1), type=2)
+    lo, hi = float(x[is_a].min()), float(x[is_a].max())
+    edge = is_a & ((np.abs(x - lo) < 0.1 * d) | (np.abs(x - hi) < 0.1 * d) | (np.abs(y - lo) < 0.1 * d)
+                   | (np.abs(y - hi) < 0.1 * d))
+    m.set_boundary(nums[edge], s0, axis="z", sides=4, platens=("bottom", "top"), tolerance=0.1 * d)
+    m.fraction = fraction
+    m.set_local_damping(local_damping)
+    rate = inum / (d * math.sqrt(rho / s0))
+
+    def platen_stress():
+        """F/A: the mean of the two platens' forces over the cross-section (the servo's measure)."""
+        w = m.walls
+        return 0.5 * (abs(float(w["fz"][0])) + abs(float(w["fz"][1]))) / m.boundary_dimensions()["area"]
+
+    # isotropic consolidation: the top platen servo-moved towards σ1 = σ0
+    from balldem.spheres import measure
+
+    chunk = 20
+    vmax = 10.0 * rate * (zt - zb)
+    done, calm = 0, 0
+    while done < 200_000:
+        m.cycle(chunk)
+        done += chunk
+        err = (s0 - platen_stress()) / s0
+        m.set_wall_velocity("top", (0.0, 0.0, -vmax * max(-1.0, min(1.0, 2.0 * err))))
+        calm = calm + 1 if abs(err) < 1e-3 else 0
+        if calm >= 25:
+            break
+    else:
+        raise InputError(f"the isotropic consolidation did not reach σ0 = {s0} in {done} cycles")
+    m.set_wall_velocity("top", (0.0, 0.0, 0.0))
+    m.cycle(200)
+    dims = m.boundary_dimensions()
+    lw0 = measure.stress_tensor(m, volume=dims["volume"], walls=False)
+    # axial compression at ε̇
+    h0 = dims["height"] + m.boundary.inset  # the platen gap
+    m.set_wall_velocity("top", (0.0, 0.0, -rate * h0))
+    total = int(math.ceil(emax / 100.0 / (rate * m.timestep)))
+    every = max(1, total // records)
+    rows = []
+
+    def row(cyc):
+        dm = m.boundary_dimensions()
+        gap = dm["height"] + m.boundary.inset
+        lw = measure.stress_tensor(m, volume=dm["volume"], walls=False)
+        lww = measure.stress_tensor(m, volume=dm["volume"])
+        c = m.contacts
+        sl = float(c["sliding"].mean()) if len(c) else 0.0
+        sp = m.spheres
+        spin = float(np.sqrt(sp["wx"] ** 2 + sp["wy"] ** 2 + sp["wz"] ** 2).mean())
+        return (cyc, 100.0 * (h0 - gap) / h0, lw[2, 2], s0, lw[2, 2] / s0, platen_stress() / s0, lw[0, 0],
+                lw[1, 1], lww[2, 2], sl, spin)
+
+    rows.append(row(0))
+    k = 0
+    while k < total:
+        step = min(every, total - k)
+        m.cycle(step)
+        k += step
+        rows.append(row(k))
+        if rows[-1][4] < 0.5 * max(r[4] for r in rows):
+            break  # the sample has collapsed (the peak is well behind)
+    record = np.array(rows, RECORD_DTYPE)
+    kp = int(np.argmax(record["ratio"]))
+    theory = float(dantu_fcc(mu))
+    if picture is not None:
+        from balldem.spheres.picture import sphere_picture
+
+        # the projection along y at the end of the test: the spheres coloured by their spin (the
+        # rolling of the free surface), the contact-force network over them
+        sphere_picture(m, picture, view="y", colour="spin")
+    res = FiniteSampleResult(
+        parameters={"friction": mu, "n": n, "layers": layers, "diameter": d, "density": rho, "stress": s0,
+                    "stiffness_ratio": kappa, "platen_friction": mu_p, "inertial_number": inum,
+                    "max_axial_strain": emax, "local_damping": local_damping, "fraction": fraction},
+        record=record, peak_stress_ratio=float(record["ratio"][kp]),
+        peak_axial_strain_pct=float(record["axial_strain_pct"][kp]), theory=theory,
+        difference=float(record["ratio"][kp]) / theory - 1.0, consolidation_cycles=done,
+        consolidated_love_weber=[float(lw0[a, a]) for a in range(3)], strain_rate=rate, spheres=int(m.n),
+        boundary_spheres=int(edge.sum()), seconds=0.0, model=m if keep_model else None)
+    res.seconds = time.perf_counter() - t0
+    return res
