@@ -216,7 +216,7 @@ def _block_scatter(W, WK, nq, start, pj, P, out, bad, track_energy, row, fxi, fy
     as each pair comes, on i (``row``, its sums carried in fxi … mzi) when its row ends."""
     for q in range(nq):
         k = WK[q]
-        j = pj[k]
+        j = np.uint64(pj[k])
         if k >= start[row + 1]:
             # (a row without contacts adds zeros)
             out[0, row] += fxi
@@ -327,8 +327,9 @@ def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, 
         wzi = D[WZ, i]
         ti = dtype[i]
         for k in range(k0, k1):
-            j = pj[k]
-            c = pimg[k]
+            # unsigned: numba indexes with it without the negative-index wraparound
+            j = np.uint64(pj[k])
+            c = np.uint64(pimg[k])
             dx = D[X, j] + SHIFT[c, 0] - xi
             dy = D[Y, j] + SHIFT[c, 1] - yi
             dz = D[Z, j] + SHIFT[c, 2] - zi
