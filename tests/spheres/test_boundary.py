@@ -11,6 +11,7 @@ import pytest
 from balldem.errors import InputError
 from balldem.experiments.sphere_triaxial import fcc_sample
 from balldem.spheres import Model, measure
+from balldem.spheres.boundary import row_shares
 from balldem.spheres.boundarykernels import polygon
 
 R, KN, S3 = 0.5, 1e4, 10.0
@@ -64,7 +65,7 @@ def test_regular_polygon_widths_and_area():
         assert area == pytest.approx(n * 1.7 ** 2 * math.tan(math.pi / n), rel=1e-12)
 
 
-def _sample(n=4, layers=5, mu=0.3, sides=4, threads=None):
+def _sample(n=4, layers=5, mu=0.3, sides=4, threads=None, shares="equal"):
     """A square FCC sample (Dantu's orientation) between fixed frictionless platens,
     its outer A-layer spheres the boundary."""
     d = 1.0
@@ -77,8 +78,41 @@ def _sample(n=4, layers=5, mu=0.3, sides=4, threads=None):
     m.define_wall("top", (0, 0, z.max() + 0.5), (0, 0, -1), type=2)
     lo, hi = x[is_a].min(), x[is_a].max()
     edge = is_a & ((np.abs(x - lo) < 0.1) | (np.abs(x - hi) < 0.1) | (np.abs(y - lo) < 0.1) | (np.abs(y - hi) < 0.1))
-    m.set_boundary(nums[edge], S3, axis="z", sides=sides, platens=("bottom", "top"), tolerance=0.1)
+    m.set_boundary(nums[edge], S3, axis="z", sides=sides, platens=("bottom", "top"), tolerance=0.1, shares=shares)
     return m, nums, edge
+
+
+def test_row_shares():
+    """Half the distance to the neighbouring rows over the extent; members of a row alike."""
+    np.testing.assert_allclose(row_shares(np.array([0.0, 1.0, 2.0, 3.0, 1.0 + 1e-9]), 0.1),
+                               [1 / 6, 1 / 3, 1 / 3, 1 / 6, 1 / 3], rtol=1e-8)
+    np.testing.assert_allclose(row_shares(np.array([2.0, 2.0]), 0.1), 1.0)
+
+
+@pytest.mark.parametrize("shares", ["equal", "tributary"])
+def test_face_forces_of_a_lattice_face(shares):
+    """A face of the FCC sample's A layers is a grid of n × (layers + 1)/2 spheres, D
+    apart along the face, 2h = √2 D apart along the axis.  Tributary shares give each
+    interior sphere σ3 on its own area D · 2h (its load in the infinite lattice), an edge
+    or end sphere half of it, a corner a quarter; equal shares give each σ3 w H/count."""
+    n, layers = 4, 5
+    m, _, _ = _sample(n=n, layers=layers, shares=shares)
+    dims = m.boundary_dimensions()
+    b = m.boundary
+    w, H = dims["widths"][0], dims["height"]
+    face = slice(b.face_start[0], b.face_start[1])
+    force = S3 * w * H * b.shares[face]
+    count = n * (layers + 1) // 2
+    assert b.face_start[1] - b.face_start[0] == count
+    np.testing.assert_allclose(b.shares[face].sum(), 1.0, rtol=1e-12)
+    if shares == "equal":
+        np.testing.assert_allclose(force, S3 * w * H / count, rtol=1e-12)
+    else:
+        dd = 1 - 1e-5  # the built lattice's spacing
+        area = dd * 2 * dd / math.sqrt(2)  # D · 2h
+        assert np.sort(force)[-1] == pytest.approx(S3 * area, rel=1e-9)
+        levels = np.unique(np.round(force / (S3 * area), 6))
+        np.testing.assert_allclose(levels, [0.25, 0.5, 1.0], rtol=1e-5)
 
 
 def test_applied_lateral_stress_is_the_love_weber_stress_in_equilibrium():
@@ -207,6 +241,7 @@ def test_clear_and_change_the_stress():
     ({"platens": ("floor", "side")}, "platens"),
     ({"platens": ("floor", "nowall")}, "wall"),
     ({"tolerance": -0.1}, "tolerance"),
+    ({"shares": "area"}, "shares"),
 ])
 def test_bad_input_is_named(kwargs, argument):
     m, nums = _square_cluster()

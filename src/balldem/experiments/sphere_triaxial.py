@@ -15,7 +15,9 @@ facility, ``sides=8``, but it is not the test of 3.28).
 
 The lateral surface: the outermost spheres of the A layers are stress-controlled
 boundary spheres (:mod:`balldem.spheres.boundary`, four faces, σ3 over the centre-line
-area) — the B layers' outer spheres lie D/2 inside the faces and carry none, as a
+area, ``shares`` "tributary" by default: each face sphere carries σ3 on its own area of
+the face, as in the lattice; "equal", BALL's rule, gives the edge spheres as much as the
+middle ones and lowers the peak by 0.6–1.2 % more) — the B layers' outer spheres lie D/2 inside the faces and carry none, as a
 membrane would touch them only after the A spheres had moved in.  The platens are
 plane walls normal to z (friction ``platen_friction``, default 0: lubricated ends).
 
@@ -44,7 +46,8 @@ rotation, which the infinite lattice has by symmetry.  A finite sample's spheres
 free lateral surface and at frictionless platens can roll instead, and do: with free
 spins the peak at μ = 0.3 is 16 % below 3.28 (at μ = 0, with no friction to escape,
 0.4 % below).  ``fix_spin=True`` holds every sphere's spin at zero (the theory's
-kinematics, as ``fix_spin`` of the periodic test); the peak is then within 1 % of 3.28.
+kinematics, as ``fix_spin`` of the periodic test); the peak is then within 0.35 % of
+3.28 (tributary shares).
 """
 
 from __future__ import annotations
@@ -109,7 +112,7 @@ def _check(name, v, positive=True):
 
 def finite_sample(friction=0.3, *, n=5, layers=9, diameter=1.0, density=1.0, stress=1.0, stiffness_ratio=1e4,
                   platen_friction=0.0, inertial_number=1e-4, max_axial_strain=1.0, local_damping=0.7,
-                  fraction=0.1, records=200, fix_spin=False, picture=None, keep_model=False):
+                  fraction=0.1, records=200, fix_spin=False, shares="tributary", picture=None, keep_model=False):
     """Run the finite FCC triaxial test (module docstring); returns a :class:`FiniteSampleResult`
     whose ``peak_stress_ratio`` is compared with ``theory`` = 2(1 + μ)/(1 − μ)."""
     from balldem.spheres import Model
@@ -150,7 +153,8 @@ def finite_sample(friction=0.3, *, n=5, layers=9, diameter=1.0, density=1.0, str
     lo, hi = float(x[is_a].min()), float(x[is_a].max())
     edge = is_a & ((np.abs(x - lo) < 0.1 * d) | (np.abs(x - hi) < 0.1 * d) | (np.abs(y - lo) < 0.1 * d)
                    | (np.abs(y - hi) < 0.1 * d))
-    m.set_boundary(nums[edge], s0, axis="z", sides=4, platens=("bottom", "top"), tolerance=0.1 * d)
+    m.set_boundary(nums[edge], s0, axis="z", sides=4, platens=("bottom", "top"), tolerance=0.1 * d,
+                   shares=shares)
     m.fraction = fraction
     m.set_local_damping(local_damping)
     rate = inum / (d * math.sqrt(rho / s0))
@@ -218,7 +222,7 @@ def finite_sample(friction=0.3, *, n=5, layers=9, diameter=1.0, density=1.0, str
         # rolling of the free surface), the contact-force network over them
         sphere_picture(m, picture, view="y", colour="spin")
     res = FiniteSampleResult(
-        parameters={"friction": mu, "n": n, "layers": layers, "diameter": d, "density": rho, "stress": s0,
+        parameters={"friction": mu, "fix_spin": bool(fix_spin), "shares": shares, "n": n, "layers": layers, "diameter": d, "density": rho, "stress": s0,
                     "stiffness_ratio": kappa, "platen_friction": mu_p, "inertial_number": inum,
                     "max_axial_strain": emax, "local_damping": local_damping, "fraction": fraction},
         record=record, peak_stress_ratio=float(record["ratio"][kp]),

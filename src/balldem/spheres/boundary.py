@@ -14,8 +14,13 @@ which it is outermost: x_i · n_k ≥ max_j (x_j · n_k) − ``tolerance`` (defa
 mean radius), so an edge sphere of a square sample is on two faces and receives both
 forces (as BALL's corner discs); a listed sphere on no face is an error.  The spheres of
 a face share its force equally (fig 7.3's rule: "add in the restraining horizontal force
-to each horizontally constrained disc" — the same force for each), shares fixed when
-the list is given.
+to each horizontally constrained disc" — the same force for each; ``shares="equal"``,
+the default), or by their tributary areas (``shares="tributary"``: the product of the
+1-D tributary shares along the face and along the axis, :func:`row_shares` — half the
+distance to the neighbouring rows, as the 2-D rule; for a face whose spheres form a
+rectangular grid, a lattice face, each sphere's share is its area of the centre-line
+face, so the interior ones carry σ3 on their own area and an edge or end row half of
+it), normalised to 1 over the face; shares fixed when the list is given.
 
 **The dimensions, each cycle.**  Face k's plane is the mean of its spheres' centres,
 d_k = Σ w_i x_i · n_k; the cross-section is the polygon these planes bound (the widths
@@ -60,6 +65,30 @@ from balldem.spheres import layout as L
 
 AXES = ("x", "y", "z")
 
+#: how a face's force is shared among its spheres (see the module docstring)
+SHARE_RULES = ("equal", "tributary")
+
+
+def row_shares(c, tol):
+    """1-D tributary shares of the values ``c`` (positions along a line): the values
+    within ``tol`` of each other form a row, each row's share is half the distance
+    between its neighbouring rows (an end row's: half the distance to its one
+    neighbour) over the whole extent; every member of a row gets its row's share.
+    One row: 1 for all."""
+    order = np.argsort(c, kind="stable")
+    row = np.zeros(c.size, np.int64)
+    starts = [float(c[order[0]])]
+    for k in range(1, c.size):
+        if c[order[k]] - c[order[k - 1]] > tol:
+            starts.append(float(c[order[k]]))
+        row[order[k]] = len(starts) - 1
+    pos = np.array([c[row == r].mean() for r in range(len(starts))])
+    if pos.size == 1:
+        return np.ones(c.size)
+    lo = np.concatenate([[pos[0]], 0.5 * (pos[:-1] + pos[1:])])
+    hi = np.concatenate([0.5 * (pos[:-1] + pos[1:]), [pos[-1]]])
+    return ((hi - lo) / (pos[-1] - pos[0]))[row]
+
 
 class SphereBoundaryKernel(NamedTuple):
     active: bool
@@ -96,7 +125,8 @@ class SphereBoundary:
     module docstring).  Built by :meth:`balldem.spheres.Model.set_boundary`."""
 
     def __init__(self, entries, face_start, normals, shares, stress, axis, platens, inset, sides, angle, tolerance,
-                 ref):
+                 ref, rule="equal"):
+        self.rule = rule
         self.entries = np.ascontiguousarray(entries, np.int32)
         self.face_start = np.ascontiguousarray(face_start, np.int64)
         self.normals = np.ascontiguousarray(normals, float)  # the base normals
@@ -119,7 +149,8 @@ class SphereBoundary:
 
     # ------------------------------------------------------------- building
     @classmethod
-    def build(cls, model, spheres, stress, axis="z", sides=4, angle=0.0, platens=None, tolerance=None):
+    def build(cls, model, spheres, stress, axis="z", sides=4, angle=0.0, platens=None, tolerance=None,
+              shares="equal"):
         """Check everything, then make the boundary (nothing changes on an error)."""
         if model.cell.active:
             raise InputError(argument="spheres", reason="(boundary): a model periodic in all three directions has "
@@ -134,6 +165,9 @@ class SphereBoundary:
             raise InputError(argument="axis", reason=f"must be 'x', 'y' or 'z', got {axis!r}")
         a = AXES.index(axis.lower())
         sides = integer("sides", sides, minimum=3)
+        rule = shares.lower() if isinstance(shares, str) else shares
+        if rule not in SHARE_RULES:
+            raise InputError(argument="shares", reason=f"must be one of {', '.join(SHARE_RULES)}, got {shares!r}")
         angle = real("angle", angle)
         stress = real("stress", stress, nonnegative=True)
         D = s.D
@@ -157,9 +191,21 @@ class SphereBoundary:
             members = slots[on[:, k]]
             entries.append(members[np.argsort(s.order[members], kind="stable")])
             start.append(start[-1] + members.size)
+        if rule == "equal":
+            shares = np.concatenate([np.full(start[k + 1] - start[k], 1.0 / (start[k + 1] - start[k]))
+                                     for k in range(sides)])
+        else:
+            axial = np.zeros(3)
+            axial[a] = 1.0
+            parts = []
+            for k in range(sides):
+                members = entries[k]
+                p = np.stack([D[L.X, members], D[L.Y, members], D[L.Z, members]], axis=1)
+                tangent = np.cross(axial, normals[k])
+                w = row_shares(p @ tangent, tol) * row_shares(p[:, a], tol)
+                parts.append(w / w.sum())
+            shares = np.concatenate(parts)
         entries = np.concatenate(entries)
-        shares = np.concatenate([np.full(start[k + 1] - start[k], 1.0 / (start[k + 1] - start[k]))
-                                 for k in range(sides)])
         if platens is None:
             pl = (-1, -1)
         else:
@@ -181,7 +227,7 @@ class SphereBoundary:
         e1, e2 = (a + 1) % 3, (a + 2) % 3
         lat = np.stack([D[L.X + e1, entries], D[L.X + e2, entries]], axis=1)
         ref = lat - lat.mean(axis=0)[None, :]
-        return cls(entries, start, normals, shares, stress, a, pl, inset, sides, angle, tol, ref)
+        return cls(entries, start, normals, shares, stress, a, pl, inset, sides, angle, tol, ref, rule)
 
     # ------------------------------------------------------------- use
     def kernel(self, active=True):
@@ -237,7 +283,7 @@ class SphereBoundary:
 
     def state_meta(self):
         return {"stress": self.stress, "axis": self.axis, "inset": self.inset, "sides": self.sides,
-                "angle": self.angle, "tolerance": self.tolerance}
+                "angle": self.angle, "tolerance": self.tolerance, "shares": self.rule}
 
     @classmethod
     def from_state(cls, arrays, meta, n, nwalls):
@@ -267,6 +313,6 @@ class SphereBoundary:
         if not (math.isfinite(float(meta["stress"])) and 0 <= int(meta["axis"]) <= 2):
             raise RestartError("the boundary stress or axis of the sphere restart file is damaged")
         b = cls(entries, start, normals, shares, meta["stress"], meta["axis"], platens, meta["inset"], sides,
-                meta["angle"], meta["tolerance"], ref)
+                meta["angle"], meta["tolerance"], ref, meta.get("shares", "equal"))
         b.work[:] = work
         return b

@@ -335,17 +335,19 @@ class Model:
         self.walls_table.set_velocity(name, velocity)
 
     # ------------------------------------------------------------------ stress-controlled boundary
-    def set_boundary(self, spheres, stress, axis="z", sides=4, angle=0.0, platens=None, tolerance=None):
+    def set_boundary(self, spheres, stress, axis="z", sides=4, angle=0.0, platens=None, tolerance=None,
+                     shares="equal"):
         """Stress-controlled boundary spheres on the lateral surface of a prismatic
         sample along ``axis`` (BALL's constrained discs, thesis 7.3.2, in 3-D): the
         faces of a ``sides``-gon at ``angle`` carry the lateral stress ``stress`` (σ3,
-        compression positive) over the centre-line area w_k·H, shared equally by each
-        face's spheres; ``platens`` = (bottom, top) wall names define H
+        compression positive) over the centre-line area w_k·H, shared among each face's
+        spheres by ``shares`` ("equal", as BALL, or "tributary"); ``platens`` = (bottom,
+        top) wall names define H
         (:mod:`balldem.spheres.boundary`).  Replaces any boundary before."""
         from balldem.spheres.boundary import SphereBoundary
 
         self.boundary = SphereBoundary.build(self, spheres, stress, axis=axis, sides=sides, angle=angle,
-                                             platens=platens, tolerance=tolerance)
+                                             platens=platens, tolerance=tolerance, shares=shares)
 
     def set_boundary_stress(self, stress):
         """Change the lateral stress σ3 of the boundary (compression positive)."""
