@@ -42,9 +42,11 @@ def test_equal_shares_lower_the_peak_by_the_edges():
 def test_half_rate_changes_the_peak_little():
     """Quasi-static: the peak at half the rate (I = 5·10⁻⁵) is within 0.2 % of the peak at
     I = 10⁻⁴ (measured 0.08 %)."""
-    a = finite_sample(0.3, fix_spin=True, max_axial_strain=0.3, records=60)
+    a = finite_sample(0.3, fix_spin=True, max_axial_strain=0.3, records=60, rate_check=True)
     b = finite_sample(0.3, fix_spin=True, max_axial_strain=0.3, records=60, inertial_number=5e-5)
     assert b.peak_stress_ratio == pytest.approx(a.peak_stress_ratio, rel=2e-3)
+    assert a.rate_check["peak_stress_ratio"] == b.peak_stress_ratio
+    assert abs(a.rate_check["change"]) < 2e-3
 
 
 def test_free_spheres_roll_and_fail_below_the_theory(tmp_path):

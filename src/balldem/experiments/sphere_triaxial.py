@@ -79,6 +79,7 @@ class FiniteSampleResult:
     spheres: int
     boundary_spheres: int
     seconds: float
+    rate_check: dict | None = None  # the peak at half the rate (rate_check=True)
     model: object = field(default=None, repr=False)
 
     def summary(self):
@@ -112,9 +113,11 @@ def _check(name, v, positive=True):
 
 def finite_sample(friction=0.3, *, n=5, layers=9, diameter=1.0, density=1.0, stress=1.0, stiffness_ratio=1e4,
                   platen_friction=0.0, inertial_number=1e-4, max_axial_strain=1.0, local_damping=0.7,
-                  fraction=0.1, records=200, fix_spin=False, shares="tributary", picture=None, keep_model=False):
+                  fraction=0.1, records=200, fix_spin=False, shares="tributary", rate_check=False, picture=None, keep_model=False):
     """Run the finite FCC triaxial test (module docstring); returns a :class:`FiniteSampleResult`
-    whose ``peak_stress_ratio`` is compared with ``theory`` = 2(1 + μ)/(1 − μ)."""
+    whose ``peak_stress_ratio`` is compared with ``theory`` = 2(1 + μ)/(1 − μ).  With
+    ``rate_check`` the test is run again at half the rate and ``rate_check`` holds that
+    peak and its relative change."""
     from balldem.spheres import Model
     from balldem.theory.classical import dantu_fcc
 
@@ -230,5 +233,12 @@ def finite_sample(friction=0.3, *, n=5, layers=9, diameter=1.0, density=1.0, str
         difference=float(record["ratio"][kp]) / theory - 1.0, consolidation_cycles=done,
         consolidated_love_weber=[float(lw0[a, a]) for a in range(3)], strain_rate=rate, spheres=int(m.n),
         boundary_spheres=int(edge.sum()), seconds=0.0, model=m if keep_model else None)
+    if rate_check:
+        half = finite_sample(mu, n=n, layers=layers, diameter=d, density=rho, stress=s0, stiffness_ratio=kappa,
+                             platen_friction=mu_p, inertial_number=0.5 * inum, max_axial_strain=emax,
+                             local_damping=local_damping, fraction=fraction, records=records, fix_spin=fix_spin,
+                             shares=shares)
+        res.rate_check = {"inertial_number": 0.5 * inum, "peak_stress_ratio": half.peak_stress_ratio,
+                          "change": half.peak_stress_ratio / res.peak_stress_ratio - 1.0}
     res.seconds = time.perf_counter() - t0
     return res
