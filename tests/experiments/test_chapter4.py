@@ -27,8 +27,9 @@ def _check(out, names):
 def test_chapter4_smoke_in_process(tmp_path, monkeypatch):
     full = chapter4.tasks(quick=True)
     pick = [t for t in full if chapter4.task_id(t) in
-            ("strength-bcc-axisymmetric-mu0.3", "probe-bcc-w30", "softening-bct1.0-axisymmetric-mu0.3")]
-    assert len(pick) == 3
+            ("strength-bcc-axisymmetric-mu0.3", "probe-bcc-w30", "softening-bct1.0-axisymmetric-mu0.3",
+             "finite-fcc-mu0.3-spins-held")]
+    assert len(pick) == 4
     for t in pick:
         t["rate_check"] = False
     monkeypatch.setattr(chapter4, "tasks", lambda quick=False: pick)
@@ -37,6 +38,9 @@ def test_chapter4_smoke_in_process(tmp_path, monkeypatch):
     st = [r for r in data["results"] if r["task"]["part"] == "strength"][0]
     assert "sliding mechanism" in st["note"]
     assert "1.80" in (tmp_path / "index.html").read_text()  # the bcc peak, 4.25: 1.8077
+    fin = [r for r in data["results"] if r["task"]["part"] == "finite"][0]  # Rowe's sample, spins held
+    assert fin["theory"] == pytest.approx(2 * 1.3 / 0.7) and abs(fin["difference"]) < 0.005
+    assert "A finite sample like Rowe" in (tmp_path / "index.html").read_text()
 
 
 @pytest.mark.slow

@@ -10,7 +10,10 @@ Four parts, every run one Dask task on :func:`balldem.experiments.series.run_tas
   of fcc, bcc and bct D′ = 1.5, each point against the theory's locus on the same ray;
 * **flow**: the strain-increment direction at each locus point against the locus normal
   and the theory's 4.10 flow;
-* **softening**: the axisymmetric peak of the bct family against D′ (fig 4.12, 4.25).
+* **softening**: the axisymmetric peak of the bct family against D′ (fig 4.12, 4.25);
+* **finite**: a finite FCC sample between platens with stress-controlled boundary spheres
+  (:mod:`balldem.experiments.sphere_triaxial`; Rowe 1962), R = σ1/σ3 against 2(1 + μ)/(1 − μ),
+  spins held and free.
 
 ``out/results.json`` holds every result, ``out/index.html`` the self-contained report
 (its pictures embedded, and also written as PNG files beside it).
@@ -37,6 +40,9 @@ LOCI = [("fcc", None), ("bcc", None), ("bct", 1.5)]
 QUICK_LOCI = {("fcc", None): (0.0, 30.0, 60.0, 90.0), ("bcc", None): (0.0, 30.0, 60.0)}
 SOFTENING_DPRIMES = (0.7, 0.8, 1.0, 1.2, 1.5, 1.8, 2.0)
 QUICK_SOFTENING = (0.8, 1.0, 1.5, 2.0)
+#: μ of the finite triaxial sample (Rowe 1962; experiments.sphere_triaxial), spins held and free
+FINITE_MU = (0.0, 0.1, 0.3, 0.5)
+QUICK_FINITE_MU = (0.3,)
 
 
 def tasks(quick=False):
@@ -56,10 +62,16 @@ def tasks(quick=False):
     for dp in (QUICK_SOFTENING if quick else SOFTENING_DPRIMES):
         out.append({"part": "softening", "packing": "bct", "loading": "axisymmetric", "friction": LOCUS_MU,
                     "dprime": float(dp), "rate_check": not quick})
+    for mu in (QUICK_FINITE_MU if quick else FINITE_MU):
+        for fix in (True, False):
+            out.append({"part": "finite", "packing": "fcc", "friction": mu, "fix_spin": fix,
+                        "rate_check": not quick and mu == LOCUS_MU})
     return out
 
 
 def task_id(t):
+    if t["part"] == "finite":
+        return f"finite-fcc-mu{t['friction']:g}-{'spins-held' if t['fix_spin'] else 'spins-free'}"
     if t["part"] == "probe":
         return f"probe-{t['packing']}{'' if t['dprime'] is None else t['dprime']}-w{t['omega_deg']:g}"
     return f"{t['part']}-{t['packing']}{'' if t['dprime'] is None else t['dprime']}-{t['loading']}-mu{t['friction']:g}"
@@ -120,6 +132,13 @@ def run_task(t):
         res = {"peak": r.peak_stress_ratio, "at_strain_pct": r.peak_axial_strain_pct, "theory": r.theory,
                "rate_check": r.rate_check, "flow": fl, "flow_theory": ft, "note": mechanism_note(r),
                "spheres": r.mechanism["spheres"]}
+    elif t["part"] == "finite":
+        from balldem.experiments.sphere_triaxial import finite_sample
+
+        r = finite_sample(t["friction"], fix_spin=t["fix_spin"], rate_check=t["rate_check"])
+        res = {"peak": r.peak_stress_ratio, "at_strain_pct": r.peak_axial_strain_pct, "theory": r.theory,
+               "difference": r.difference, "rate_check": r.rate_check, "spheres": r.spheres,
+               "boundary_spheres": r.boundary_spheres}
     else:
         from balldem.experiments.sphere_loci import probe
 

@@ -220,6 +220,22 @@ CSS = ("body{font-family:sans-serif;max-width:1400px;margin:auto;padding:1em}tab
        "figure{display:inline-block;margin:0.5em}img{max-width:640px}")
 
 
+def finite_table(results):
+    """The finite triaxial sample (part 5): R against 2(1 + μ)/(1 − μ), spins held and free."""
+    rows = sorted(_ok(results, "finite"), key=lambda r: (r["task"]["friction"], not r["task"]["fix_spin"]))
+    if not rows:
+        return "<p>Not in this run.</p>"
+    body = []
+    for r in rows:
+        t, rc = r["task"], r.get("rate_check") or {}
+        half = _pct(num(rc.get("change"))) if rc else ""
+        body.append(f"<tr><td>{t['friction']:g}</td><td>{'held' if t['fix_spin'] else 'free'}</td>"
+                    f"<td>{_f(num(r['peak']))}</td><td>{_f(num(r['at_strain_pct']), '.3f')}</td>"
+                    f"<td>{_f(num(r['theory']))}</td><td>{_pct(num(r['difference']))}</td><td>{half}</td></tr>")
+    return ("<table><tr><th>μ</th><th>spins</th><th>DEM R = σ1/σ3</th><th>at ε1 (%)</th>"
+            "<th>2(1 + μ)/(1 − μ)</th><th>DEM − theory</th><th>half rate</th></tr>" + "".join(body) + "</table>")
+
+
 def write(out, data):
     """Write ``out/index.html``; returns its path."""
     out = Path(out)
@@ -254,6 +270,13 @@ def write(out, data):
               locus_pictures(results, out),
               "<h2>4. Softening of the body-centred tetragonal family (fig 4.12)</h2>",
               softening_part(results, out),
+              "<h2>5. A finite sample like Rowe's (1962) triaxial test</h2>",
+              "<p>A square FCC sample of 189 spheres (5 × 5 base, 9 layers) between frictionless platens, its "
+              "lateral faces loaded by stress-controlled boundary spheres (BALL's 7.3.2 in 3D, tributary shares; "
+              "docs/experiments/sphere_triaxial.md), consolidated, then compressed at I = 10⁻⁴: R = σ1/σ3 against "
+              "Rowe's 2(1 + μ)/(1 − μ) (Dantu 3.28). With spins held the theory's kinematics; with spins free the "
+              "surface spheres roll and R falls below it.</p>",
+              finite_table(results),
               "</body></html>"]
     path = out / "index.html"
     path.write_text("\n".join(parts), encoding="utf-8")
