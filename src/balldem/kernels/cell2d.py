@@ -48,14 +48,6 @@ INTEGRAL_GAIN = 0.1
 STIFFNESS_EVERY = 16
 
 
-@njit(cache=True, inline="always")
-def branch_shift(h, image, k):
-    """h·k of pair k: the shift from the second disc to its image."""
-    kx = image[0, k]
-    ky = image[1, k]
-    return h[0, 0] * kx + h[0, 1] * ky, h[1, 0] * kx + h[1, 1] * ky
-
-
 @njit(cache=True)
 def wrap_into_cell(n, D, h):
     """Moves every disc centre into the cell (s ← s − ⌊s⌋), its reference position
@@ -338,21 +330,15 @@ def deformation_since_build(cell, f):
 
 
 @njit(cache=True)
-def affine_since_build(cell):
+def affine_since_build(cell, f):
     """The largest relative displacement the cell's deformation since the last
-    neighbour build can give two discs a reach apart: ‖h·h_ref⁻¹ − I‖ × reach (the
-    Frobenius norm bounds the operator norm)."""
-    h = cell.h
-    r = cell.h_ref
-    det = r[0, 0] * r[1, 1] - r[0, 1] * r[1, 0]
-    i00 = r[1, 1] / det
-    i01 = -r[0, 1] / det
-    i10 = -r[1, 0] / det
-    i11 = r[0, 0] / det
-    f00 = h[0, 0] * i00 + h[0, 1] * i10 - 1.0
-    f01 = h[0, 0] * i01 + h[0, 1] * i11
-    f10 = h[1, 0] * i00 + h[1, 1] * i10
-    f11 = h[1, 0] * i01 + h[1, 1] * i11 - 1.0
+    neighbour build can give two discs a reach apart: ‖F − I‖ × reach, F = h·h_ref⁻¹
+    as :func:`deformation_since_build` gave it this cycle (the Frobenius norm bounds
+    the operator norm)."""
+    f00 = f[0, 0] - 1.0
+    f01 = f[0, 1]
+    f10 = f[1, 0]
+    f11 = f[1, 1] - 1.0
     return np.sqrt(f00 * f00 + f01 * f01 + f10 * f10 + f11 * f11) * cell.reach
 
 

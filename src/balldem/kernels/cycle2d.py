@@ -372,6 +372,6 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
                 return cyc + 1, OUTSIDE
         if 2.0 * dm > motion.skin or dm + wmax > motion.skin:
             return cyc + 1, NEEDS_REBUILD
-        if cell.active and 2.0 * dm + affine_since_build(cell) > motion.skin:
+        if cell.active and 2.0 * dm + affine_since_build(cell, fcell) > motion.skin:
             return cyc + 1, NEEDS_REBUILD
     return ncycles, OK
