@@ -1,7 +1,7 @@
 """``balldem reproduce chapter4``: the series' results and index.html with its pictures
-(issue 13, point 5).  The whole ``--quick`` series on Dask takes about 20 s on 2 idle
-cores (40 s on loaded ones): marked slow; a smoke test of three runs in this process
-stays in the default suite."""
+(issue 13, point 5).  The whole ``--quick`` series on Dask takes about 30 s on 2 idle
+cores: marked slow; a smoke test of five runs in this process stays in the default
+suite."""
 
 import json
 
@@ -11,16 +11,30 @@ from balldem.cli.main import main
 from balldem.experiments import chapter4
 
 
+#: probes whose peak is explained to lie more than 1 % off the theory (docs/experiments/chapter4.md): the
+#: fcc's lateral-contact segment at μ = 0.5, where the peak is a transient overshoot of the friction
+#: forces; for them the settled value 0.05 % past the peak is held to 1 % instead, and the overshoot
+#: must be there
+OVERSHOOT = {"probe-fcc-w60-mu0.5", "probe-fcc-w70-mu0.5", "probe-fcc-w80-mu0.5", "probe-fcc-w50-mu0.5"}
+
+
 def _check(out, names):
     index = (out / "index.html").read_text()
     for name in names:
         assert (out / name).stat().st_size > 1000
         assert name in index
-    assert index.count("data:image/png;base64,") == len(names)  # self-contained
+    pngs = sorted(p.name for p in out.glob("*.png"))
+    assert set(names) <= set(pngs)
+    assert index.count("data:image/png;base64,") == len(pngs)  # self-contained
     data = json.loads((out / "results.json").read_text())
     assert all(r["status"] == "ok" for r in data["results"])
-    probes = [r for r in data["results"] if r["task"]["part"] == "probe"]
-    assert probes and all(abs(r["theory"]["difference"]) < 0.01 for r in probes)
+    probes = [r for r in data["results"] if r["task"]["part"] == "probe" and r["peaked"]]
+    assert probes
+    for r in probes:
+        if r["id"] in OVERSHOOT:
+            assert r["theory"]["difference"] > 0.01 and abs(r["theory"]["steady_difference"]) < 0.01, r["id"]
+        else:
+            assert abs(r["theory"]["difference"]) < 0.01, r["id"]
     return data
 
 
@@ -28,13 +42,16 @@ def test_chapter4_smoke_in_process(tmp_path, monkeypatch):
     full = chapter4.tasks(quick=True)
     pick = [t for t in full if chapter4.task_id(t) in
             ("strength-bcc-axisymmetric-mu0.3", "probe-bcc-w30", "softening-bct1.0-axisymmetric-mu0.3",
-             "finite-fcc-mu0.3-spins-held")]
-    assert len(pick) == 4
+             "finite-fcc-mu0.3-spins-held", "probe-bct0.666667-w90")]
+    assert len(pick) == 5
     for t in pick:
         t["rate_check"] = False
     monkeypatch.setattr(chapter4, "tasks", lambda quick=False: pick)
     chapter4.run_series(tmp_path, quick=True, local=True, log=lambda *a: None)
-    data = _check(tmp_path, ("locus_bcc.png", "flow_bcc.png", "softening.png"))
+    data = _check(tmp_path, ("locus_bcc.png", "flow_bcc.png", "softening.png", "fig4_4.png", "fig4_6.png",
+                             "fig4_10.png", "locus_bct_0.666667.png"))
+    index = (tmp_path / "index.html").read_text()
+    assert "Fig 4.4: the loci of D′ = 1" in index and "z contacts carry σ (segment)" in index
     st = [r for r in data["results"] if r["task"]["part"] == "strength"][0]
     assert "sliding mechanism" in st["note"]
     assert "1.80" in (tmp_path / "index.html").read_text()  # the bcc peak, 4.25: 1.8077
@@ -47,4 +64,8 @@ def test_chapter4_smoke_in_process(tmp_path, monkeypatch):
 def test_reproduce_chapter4_quick(tmp_path):
     out = tmp_path / "c4"
     assert main(["reproduce", "chapter4", "--quick", "--out", str(out)]) == 0
-    _check(out, ("locus_fcc.png", "locus_bcc.png", "flow_fcc.png", "flow_bcc.png", "softening.png"))
+    data = _check(out, ("locus_fcc.png", "locus_bcc.png", "flow_fcc.png", "flow_bcc.png", "softening.png",
+                        "fig4_4.png", "fig4_5_fcc.png", "fig4_5_bcc.png", "fig4_6.png", "fig4_9_fcc.png",
+                        "fig4_10.png"))
+    ids = {r["id"] for r in data["results"]}
+    assert {"probe-bcc-w30-mu0.5", "probe-fcc-w60-mu0", "probe-bct0.666667-w90", "probe-bct0.8-w0"} <= ids

@@ -170,31 +170,65 @@ def _cosines(packing, dprime):
     return tuple(float(v) for v in bct_cosines({"fcc": 2.0, "bcc": 1.0}.get(packing, dprime)))
 
 
+def closed_gaps(packing, dprime=None):
+    """The axes (0 z, 1 y, 2 x) whose neighbours touch, the gaps of fig 4.1 closed (4.26):
+    fcc (D′ = 2): T and U, the lateral y and x contacts; D′ = 2/3: V, the z contacts;
+    none for 2/3 < D′ < 2 (bcc included)."""
+    if packing == "fcc":
+        return (1, 2)
+    if packing == "bct" and dprime is not None and abs(dprime - 2.0 / 3.0) < 1e-9:
+        return (0,)
+    return ()
+
+
+#: the uniaxial points σ/I₁ = e_z, e_y, e_x on the deviatoric plane (X, Y)
+E_POINTS = ((0.0, math.sqrt(2.0)), (math.sqrt(1.5), -1.0 / math.sqrt(2.0)), (-math.sqrt(1.5), -1.0 / math.sqrt(2.0)))
+
+
 def theory_curve(packing, mu, dprime=None, num=4001, completed=True):
     """The theory's yield locus on the deviatoric plane as a closed polyline:
     ``(X, Y, theta, kind)``: the vertices, the mechanism angle θ of 4.10 whose flow
     applies at each (nan on the tension cut-off) and the part: 0 the 4.25 ellipse, 1 a
-    lateral-contact segment (fcc), 2 the tension cut-off σz = 0 (fcc).
+    segment along which closed-gap contacts carry load (fcc, D′ = 2/3), 2 the tension
+    cut-off σz = 0 (fcc).
 
-    ``completed=False`` (or bcc, bct): the whole 4.25 ellipse (figs 4.4–4.6,
+    ``completed=False`` (or 2/3 < D′ < 2): the whole 4.25 ellipse (figs 4.4–4.6,
     :func:`balldem.theory.orthorhombic.yield_locus_xy`); fcc with ``completed=True``: the
-    4.25 arc θ ∈ [−30°, 30°] and the lateral-contact segments (module docstring)."""
+    4.25 arc θ ∈ [−30°, 30°] and the lateral-contact segments (module docstring);
+    D′ = 2/3 with ``completed=True``: the 4.25 arc θ ∈ [90°, 270°] (c ≤ 0 in 4.10: the
+    touching z neighbours forbid z shortening) and the segments from its ends
+    (θ = ±90°, z rigid) to the uniaxial point σ/I₁ = e_z, along which the z contacts
+    carry any σ_zz (the same construction as the fcc's, module docstring)."""
     from balldem.theory.orthorhombic import yield_locus_xy
 
     l, m, n = _cosines(packing, dprime)
-    if packing != "fcc" or not completed:
+    gaps = closed_gaps(packing, dprime)
+    if not gaps or not completed:
         th = np.linspace(0.0, 2.0 * np.pi, num)
         x, y = yield_locus_xy(l, m, n, mu, theta=th)
         return np.asarray(x), np.asarray(y), th, np.zeros(num, int)
-    th = np.linspace(-np.pi / 6, np.pi / 6, num)
-    ax, ay = (np.asarray(v) for v in yield_locus_xy(l, m, n, mu, theta=th))
-    ex = (-math.sqrt(1.5), -1.0 / math.sqrt(2.0))  # σ/I₁ = e_x
-    ey = (math.sqrt(1.5), -1.0 / math.sqrt(2.0))  # σ/I₁ = e_y
     t = np.linspace(0.0, 1.0, 201)[1:]
+
+    def seg(p, q):
+        return p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])
+
+    if mu == 0:  # the arc shrinks to the cone axis's trace: a vertex (every allowed θ applies there)
+        num = 1
+    if gaps == (0,):  # D′ = 2/3: arc θ = 90° … 270°, then θ = 270° end → e_z → θ = 90° end
+        th = np.linspace(np.pi / 2, 3 * np.pi / 2, num) if num > 1 else np.array([np.pi])
+        ax, ay = (np.asarray(v) for v in yield_locus_xy(l, m, n, mu, theta=th))
+        ez = E_POINTS[0]
+        s1, s2 = seg((ax[-1], ay[-1]), ez), seg(ez, (ax[0], ay[0]))
+        x = np.concatenate([ax, s1[0], s2[0]])
+        y = np.concatenate([ay, s1[1], s2[1]])
+        theta = np.concatenate([th, np.full(t.size, 3 * np.pi / 2), np.full(t.size, np.pi / 2)])
+        kind = np.concatenate([np.zeros(num, int), np.ones(2 * t.size, int)])
+        return x, y, theta, kind
+    th = np.linspace(-np.pi / 6, np.pi / 6, num) if num > 1 else np.array([0.0])
+    ax, ay = (np.asarray(v) for v in yield_locus_xy(l, m, n, mu, theta=th))
+    ey, ex = E_POINTS[1], E_POINTS[2]
     # θ = +30° (b = 0, y rigid) to e_y; e_y to e_x (σz = 0); e_x back to θ = −30° (a = 0, x rigid)
-    sy_x, sy_y = ax[-1] + t * (ey[0] - ax[-1]), ay[-1] + t * (ey[1] - ay[-1])
-    cut_x, cut_y = ey[0] + t * (ex[0] - ey[0]), ey[1] + t * (ex[1] - ey[1])
-    sx_x, sx_y = ex[0] + t * (ax[0] - ex[0]), ex[1] + t * (ay[0] - ex[1])
+    (sy_x, sy_y), (cut_x, cut_y), (sx_x, sx_y) = seg((ax[-1], ay[-1]), ey), seg(ey, ex), seg(ex, (ax[0], ay[0]))
     x = np.concatenate([ax, sy_x, cut_x, sx_x])
     y = np.concatenate([ay, sy_y, cut_y, sx_y])
     theta = np.concatenate([th, np.full(t.size, np.pi / 6), np.full(t.size, np.nan), np.full(t.size, -np.pi / 6)])
@@ -222,31 +256,123 @@ def ray_hit(x, y, omega, far=False):
     return float(r[i]), i, float(s[i])
 
 
+_PART = {(1, 2): "lateral contacts carry σ (segment)", (0,): "z contacts carry σ (segment)"}
+
+
+def _unit(v):
+    v = np.asarray(v, float)
+    h = float(np.linalg.norm(v))
+    return v / h if h > 0 else v * math.nan
+
+
+def _plane_point(X, Y):
+    """σ/I₁ (z, y, x) of the deviatoric-plane point (X, Y) (§4.3.1: the plane Σσ/I₁ = 1)."""
+    return np.ones(3) / 3.0 + (X * U_X + Y * U_Y) / math.sqrt(3.0)
+
+
+def cone_normal(X, Y, nx, ny):
+    """The outward unit normal in principal stress space (z, y, x) of the yield cone
+    ``{I₁ p}`` (4.25: the apex at the origin) at the locus point p = (X, Y) whose in-plane
+    outward normal is (nx, ny): ``N = n₃ − (n₃·p)(1, 1, 1)`` with ``n₃ = nx U_X + ny U_Y``
+    is normal to the generator p (Σp = 1) and to the locus's tangent."""
+    n3 = nx * U_X + ny * U_Y
+    return _unit(n3 - float(n3 @ _plane_point(X, Y)) * np.ones(3))
+
+
+def angle_deg(a, b):
+    """Unsigned angle (degrees) between two vectors of any dimension."""
+    a, b = _unit(a), _unit(b)
+    return math.degrees(math.acos(max(-1.0, min(1.0, float(a @ b)))))
+
+
 def theory_at_ray(packing, mu, omega, dprime=None, completed=True, num=4001):
     """The theory's locus point on the ray ω: r, X, Y, the outward normal, the theory's
     flow there (4.10 of the mechanism θ of the point, projected on the deviatoric plane)
-    and its angle to the normal (degrees); r = inf on the fcc's tension cut-off."""
-    from balldem.theory.orthorhombic import strain_increment_vector
+    and its angle to the normal (degrees); r = inf on the fcc's tension cut-off.
+
+    Also, for the comparisons with figs 4.9 and 4.10: the cone's axis L = (l², m², n²)
+    (4.25 at μ → 0) and its outward 3-D normal N (:func:`cone_normal`), the angles of the
+    theory's 4.10 increment to both (90° to L exactly: e·L = a + b + c = 0, 4.10), and the
+    view along the cone axis of fig 4.9 (:func:`balldem.theory.orthorhombic.axis_view_coordinates`):
+    the locus's normal there and the theory's flow's angle to it.  Where the ray meets a
+    vertex of the completed locus (fcc at μ = 0 on ω = 0) the normal is a cone of
+    directions: ``vertex_normals`` holds its two edges."""
+    from balldem.theory.orthorhombic import axis_view_coordinates, cone_axis, strain_increment_vector
 
     x, y, theta, kind = theory_curve(packing, mu, dprime, num=num, completed=completed)
     r, i, s = ray_hit(x, y, omega, far=not completed)
     if i < 0 or kind[i] == 2 or kind[i + 1] == 2 and s > 0.5:
         return {"r": math.inf, "part": "tension cut-off σz = 0: no mechanism of the family"}
-    tx, ty = x[i + 1] - x[i], y[i + 1] - y[i]
-    nx, ny = ty, -tx
     px, py = r * math.sin(omega), r * math.cos(omega)
-    # outward: away from the inside (the origin is inside)
-    if nx * px + ny * py < 0:
-        nx, ny = -nx, -ny
-    h = math.hypot(nx, ny)
-    nx, ny = nx / h, ny / h
+
+    def seg_normal(j):
+        nx, ny = y[j + 1] - y[j], -(x[j + 1] - x[j])
+        # outward: away from the inside (the origin is inside)
+        if nx * px + ny * py < 0:
+            nx, ny = -nx, -ny
+        h = math.hypot(nx, ny)
+        return (nx / h, ny / h) if h > 0 else None
+
+    def neighbour(j, step):  # the nearest segment of non-zero length
+        for _ in range(len(x)):
+            j = (j + step) % (len(x) - 1)
+            if seg_normal(j) is not None:
+                return j
+        return j
+
+    nx, ny = seg_normal(i) or seg_normal(neighbour(i, 1))
+    vertex = None
+    if s < 1e-6 or s > 1 - 1e-6:  # at a vertex of the polyline: is the direction broken there?
+        j = neighbour(i, -1) if s < 0.5 else neighbour(i, 1)
+        other = seg_normal(j)
+        if other is not None and abs(signed_angle((nx, ny), other)) > 1.0:
+            vertex = ((nx, ny), other)
+            nx, ny = _unit(np.add((nx, ny), other))
     th = theta[i] + s * (theta[i + 1] - theta[i]) if kind[i] == 0 else theta[i]
+    if vertex is not None and mu == 0 and closed_gaps(packing, dprime):
+        th = theta[i] if kind[i] == 0 else theta[i + 1] if s > 0.5 and kind[i + 1] == 0 else theta[i - 1]
     l, m, n = _cosines(packing, dprime)
     e = np.asarray(strain_increment_vector(l, m, n, th), float)
     fx, fy = float(e @ U_X), float(e @ U_Y)
-    return {"r": r, "X": px, "Y": py, "normal": (nx, ny), "theta_deg": math.degrees(th),
-            "part": "4.25 ellipse" if kind[i] == 0 else "lateral contacts carry σ (segment)",
-            "flow_theory": (fx, fy), "flow_theory_angle_deg": signed_angle((nx, ny), (fx, fy))}
+    normal3 = cone_normal(px, py, nx, ny)
+    axis = np.asarray(cone_axis(l, m, n), float)
+    # fig 4.9(b): the locus and the increments viewed along the cone axis
+    j2 = i if seg_normal(i) is not None else neighbour(i, 1)
+    q0, q1 = (np.array(axis_view_coordinates(l, m, n, _plane_point(x[k], y[k]))) for k in (j2, j2 + 1))
+    n_ax = _unit([(q1 - q0)[1], -(q1 - q0)[0]])
+    # outward: the side of the in-plane outward normal (the view's origin, the cone axis, may lie on the
+    # locus: fcc at μ = 0)
+    if n_ax @ np.array(axis_view_coordinates(l, m, n, nx * U_X + ny * U_Y)) < 0:
+        n_ax = -n_ax
+    f_ax = np.array(axis_view_coordinates(l, m, n, e))
+    out = {"r": r, "X": px, "Y": py, "normal": (nx, ny), "theta_deg": math.degrees(th),
+           "part": "4.25 ellipse" if kind[i] == 0 else _PART[closed_gaps(packing, dprime)],
+           "flow_theory": (fx, fy), "flow_theory_angle_deg": signed_angle((nx, ny), (fx, fy)),
+           "e_theory_zyx": [float(v) for v in e], "cone_axis_zyx": [float(v) for v in axis],
+           "cone_normal_zyx": [float(v) for v in normal3],
+           "flow_theory_to_cone_axis_deg": angle_deg(e, axis),
+           "flow_theory_to_cone_normal_deg": angle_deg(e, normal3),
+           "axis_view_normal": tuple(float(v) for v in n_ax),
+           "axis_view_flow_theory_angle_deg": signed_angle(n_ax, f_ax)}
+    if vertex is not None:  # the normal is a cone of directions: no single axis-view normal
+        out["vertex_normals"] = vertex
+        out["part"] += ", at a vertex"
+        out["axis_view_normal"] = (math.nan, math.nan)
+        out["axis_view_flow_theory_angle_deg"] = math.nan
+    return out
+
+
+def flow_to_normal(th, fx, fy):
+    """The angle (degrees, signed) of the deviatoric flow (fx, fy) to the theory's normal at
+    th (:func:`theory_at_ray`); at a vertex 0 inside its cone of normals, else the angle to
+    the nearer edge."""
+    ang = signed_angle(th["normal"], (fx, fy))
+    if "vertex_normals" in th:
+        a1, a2 = (signed_angle(v, (fx, fy)) for v in th["vertex_normals"])
+        if a1 * a2 <= 0 and abs(a1) + abs(a2) < 180:
+            return 0.0
+        return a1 if abs(a1) < abs(a2) else a2
+    return ang
 
 
 def signed_angle(a, b):
@@ -375,19 +501,49 @@ def _probe(p):
     pt["end"] = ("peak" if peaked else "the path reached σ = 0 on an axis (no failure in compression)"
                  if not compressive else f"no peak to {p.max_strain:g} %")
     th = theory_at_ray(p.packing, mu, math.radians(pt["omega_deg"]), p.dprime)
+
+    def increment(k0, k1):
+        d = -(mats[k1] @ np.linalg.inv(mats[k0]) - np.eye(3))
+        d = 0.5 * (d + d.T)
+        return np.array([d[2, 2], d[1, 1], d[0, 0]])
+
+    # the steady flow: the last flow_strain of the record (post_peak_strain past the peak)
+    ks = int(np.searchsorted(rec["minor_extension_pct"], rec["minor_extension_pct"][-1] - p.flow_strain))
+    ks = min(max(ks, kp), len(rec) - 2)
+    e_st = increment(ks, len(rec) - 1)
+    pt["steady_r"] = float(rec["r"][-1])
+    pt["steady_omega_deg"] = float(rec["omega_deg"][-1])
+    pt["steady_spin_times_d_over_rate"] = float(rec["spin"][-1] * ap.diameter / rate)
+    pt["steady_sliding_fraction"] = float(rec["sliding_fraction"][-1])
+    flow = {"e_zyx": [float(v) for v in e], "dX": fx, "dY": fy, "noncoaxiality": off,
+            "volumetric_over_norm": float(e.sum() / np.linalg.norm(e)),
+            "over_minor_extension_pct": float(rec["minor_extension_pct"][ke] - rec["minor_extension_pct"][kp]),
+            "steady_e_zyx": [float(v) for v in e_st]}
     if math.isfinite(th["r"]) and peaked:
+        from balldem.theory.orthorhombic import axis_view_coordinates
+
         th["difference"] = pt["r"] / th["r"] - 1.0
         th["raw_ellipse_r"] = theory_at_ray(p.packing, mu, math.radians(pt["omega_deg"]), p.dprime,
                                             completed=False)["r"]
-        ang = signed_angle(th["normal"], (fx, fy))
-        ang_theory_flow = signed_angle(th["flow_theory"], (fx, fy))
+        th_st = theory_at_ray(p.packing, mu, math.radians(pt["steady_omega_deg"]), p.dprime)
+        th["steady_r"] = th_st["r"]
+        th["steady_difference"] = pt["steady_r"] / th_st["r"] - 1.0 if math.isfinite(th_st["r"]) else math.nan
+        flow["angle_to_normal_deg"] = flow_to_normal(th, fx, fy)
+        flow["angle_to_theory_flow_deg"] = signed_angle(th["flow_theory"], (fx, fy))
+        flow["steady_angle_to_normal_deg"] = (flow_to_normal(th_st, float(e_st @ U_X), float(e_st @ U_Y))
+                                              if "normal" in th_st else math.nan)
+        # fig 4.10: the 3-D increment against the cone's axis and its normal
+        flow["to_cone_axis_deg"] = angle_deg(e, th["cone_axis_zyx"])
+        flow["to_cone_normal_deg"] = angle_deg(e, th["cone_normal_zyx"])
+        # fig 4.9(b): viewed along the cone axis
+        l_, m_, n_ = _cosines(p.packing, p.dprime)
+        flow["axis_view_angle_to_normal_deg"] = signed_angle(th["axis_view_normal"],
+                                                             tuple(axis_view_coordinates(l_, m_, n_, e)))
     else:
-        th["difference"] = float("nan")
-        ang = ang_theory_flow = float("nan")
-    flow = {"e_zyx": [float(v) for v in e], "dX": fx, "dY": fy, "angle_to_normal_deg": ang,
-            "angle_to_theory_flow_deg": ang_theory_flow, "noncoaxiality": off,
-            "volumetric_over_norm": float(e.sum() / np.linalg.norm(e)),
-            "over_minor_extension_pct": float(rec["minor_extension_pct"][ke] - rec["minor_extension_pct"][kp])}
+        th["difference"] = th["steady_difference"] = float("nan")
+        for k in ("angle_to_normal_deg", "angle_to_theory_flow_deg", "steady_angle_to_normal_deg",
+                  "to_cone_axis_deg", "to_cone_normal_deg", "axis_view_angle_to_normal_deg"):
+            flow[k] = float("nan")
     return ProbeResult(parameters=asdict(p), record=rec, point=pt, theory=th, flow=flow, peaked=peaked,
                        strain_rate=rate, seconds=time.perf_counter() - t0)
 

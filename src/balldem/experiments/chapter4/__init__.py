@@ -6,8 +6,12 @@ Four parts, every run one Dask task on :func:`balldem.experiments.series.run_tas
 
 * **strength**: the table of :mod:`balldem.experiments.sphere_arrays`, array × loading
   × μ, the DEM peak σ1/σ3 beside the theory, the difference and the mechanism named;
-* **loci**: stress probes at constant mean stress (:mod:`balldem.experiments.sphere_loci`)
-  of fcc, bcc and bct D′ = 1.5, each point against the theory's locus on the same ray;
+* **loci**: stress probes at constant mean stress (:mod:`balldem.experiments.sphere_loci`),
+  each point against the theory's locus on the same ray, grouped by the thesis's figures
+  (:data:`FIGURES`): fig 4.4 (D′ = 2, 1, 2/3), fig 4.5 (fcc at μ = 0, 0.1, 0.3, 0.5; bcc at
+  0.1, 0.3, 0.5), fig 4.6 (D′ = 2, 1.5, 1.2, 1, 0.8, 2/3, μ = 0.3), fig 4.9 (the fcc's flow
+  viewed along the cone axis) and fig 4.10 (the 3-D increments against the cone's axis and
+  normal);
 * **flow**: the strain-increment direction at each locus point against the locus normal
   and the theory's 4.10 flow;
 * **softening**: the axisymmetric peak of the bct family against D′ (fig 4.12, 4.25);
@@ -36,8 +40,40 @@ FRICTIONS = (0.0, 0.1, 0.2, 0.3, 0.5)
 QUICK_STRENGTH = [("fcc", "axisymmetric", None), ("fcc", "plane-strain", None), ("bcc", "axisymmetric", None),
                   ("bcc", "plane-strain", None), ("cph", "axisymmetric", None)]
 LOCUS_MU = 0.3
-LOCI = [("fcc", None), ("bcc", None), ("bct", 1.5)]
-QUICK_LOCI = {("fcc", None): (0.0, 30.0, 60.0, 90.0), ("bcc", None): (0.0, 30.0, 60.0)}
+#: the D′ = 2/3 limit of 4.26 (printed "0.6" in the thesis; spec README)
+D23 = 2.0 / 3.0
+#: (packing, dprime, μ) of the probed loci: μ = 0.3 for figs 4.4 and 4.6 (D′ = 2, 1.5, 1.2, 1, 0.8, 2/3;
+#: balldem.theory.figures_ch4.FIG_4_6_DPRIMES), fcc and bcc at other μ for fig 4.5 (bcc not at μ = 0:
+#: its locus is the point r = 0 and the frictionless array does not hold its shape in consolidation)
+LOCI = [("fcc", None, 0.3), ("bcc", None, 0.3), ("bct", 1.5, 0.3), ("bct", 1.2, 0.3), ("bct", 0.8, 0.3),
+        ("bct", D23, 0.3), ("fcc", None, 0.0), ("fcc", None, 0.1), ("fcc", None, 0.5), ("bcc", None, 0.1),
+        ("bcc", None, 0.5)]
+#: extra directions beyond default_angles: bcc in axial extension (fig 4.10; by the cubic symmetry the
+#: same state as ω = 60°)
+EXTRA_ANGLES = {("bcc", None, 0.3): (180.0,)}
+QUICK_LOCI = {("fcc", None, 0.3): (0.0, 30.0, 60.0, 90.0), ("bcc", None, 0.3): (0.0, 30.0, 60.0),
+              ("bcc", None, 0.1): (30.0,), ("bcc", None, 0.5): (30.0,), ("fcc", None, 0.5): (0.0, 60.0),
+              ("fcc", None, 0.0): (60.0,), ("bct", D23, 0.3): (90.0, 180.0), ("bct", 0.8, 0.3): (0.0,),
+              ("bct", 1.2, 0.3): (100.0,)}
+#: the figures of ch. 4 and the probed loci (packing, dprime, μ) each is compared with
+FIGURES = {
+    "4.4": [("fcc", None, 0.3), ("bcc", None, 0.3), ("bct", D23, 0.3)],
+    "4.5": [("fcc", None, mu) for mu in (0.0, 0.1, 0.3, 0.5)] + [("bcc", None, mu) for mu in (0.1, 0.3, 0.5)],
+    "4.6": [("fcc", None, 0.3), ("bct", 1.5, 0.3), ("bct", 1.2, 0.3), ("bcc", None, 0.3), ("bct", 0.8, 0.3),
+            ("bct", D23, 0.3)],
+    "4.9": [("fcc", None, 0.3)],
+    "4.10": [("fcc", None, 0.3), ("bcc", None, 0.3), ("bct", D23, 0.3)],
+}
+
+
+def _probe_rate_check(packing, dprime, mu, a, quick):
+    """Which probes also run at half the rate: ω = 30° of every locus in the full series,
+    the D′ = 2/3 segment point (ω = 90°) and the fcc's μ = 0.5 overshoot (ω = 60°);
+    in --quick the bcc's ω = 30° and D′ = 2/3 at ω = 90°."""
+    d23 = dprime is not None and abs(dprime - D23) < 1e-9
+    if quick:
+        return (packing == "bcc" and a == 30.0) or (d23 and a == 90.0)
+    return a == 30.0 or (d23 and a == 90.0) or (packing == "fcc" and mu == 0.5 and a == 60.0)
 SOFTENING_DPRIMES = (0.7, 0.8, 1.0, 1.2, 1.5, 1.8, 2.0)
 QUICK_SOFTENING = (0.8, 1.0, 1.5, 2.0)
 #: μ of the finite triaxial sample (Rowe 1962; experiments.sphere_triaxial), spins held and free
@@ -54,11 +90,13 @@ def tasks(quick=False):
                         "rate_check": (not quick) or packing == "fcc" and loading == "axisymmetric"})
     from balldem.experiments.sphere_loci import default_angles
 
-    for packing, dprime in (QUICK_LOCI if quick else LOCI):
-        angles = QUICK_LOCI[(packing, dprime)] if quick else default_angles(packing)
+    for key in (QUICK_LOCI if quick else LOCI):
+        packing, dprime, mu = key
+        angles = QUICK_LOCI[key] if quick else tuple(default_angles(packing)) + EXTRA_ANGLES.get(key, ())
         for a in angles:
-            out.append({"part": "probe", "packing": packing, "friction": LOCUS_MU, "omega_deg": float(a),
-                        "dprime": dprime, "rate_check": a == 30.0 and (not quick or packing == "bcc")})
+            a = float(a)
+            out.append({"part": "probe", "packing": packing, "friction": mu, "omega_deg": a, "dprime": dprime,
+                        "rate_check": _probe_rate_check(packing, dprime, mu, a, quick)})
     for dp in (QUICK_SOFTENING if quick else SOFTENING_DPRIMES):
         out.append({"part": "softening", "packing": "bct", "loading": "axisymmetric", "friction": LOCUS_MU,
                     "dprime": float(dp), "rate_check": not quick})
@@ -73,7 +111,8 @@ def task_id(t):
     if t["part"] == "finite":
         return f"finite-fcc-mu{t['friction']:g}-{'spins-held' if t['fix_spin'] else 'spins-free'}"
     if t["part"] == "probe":
-        return f"probe-{t['packing']}{'' if t['dprime'] is None else t['dprime']}-w{t['omega_deg']:g}"
+        return (f"probe-{t['packing']}{'' if t['dprime'] is None else format(t['dprime'], 'g')}-w{t['omega_deg']:g}"
+                + ("" if t["friction"] == LOCUS_MU else f"-mu{t['friction']:g}"))
     return f"{t['part']}-{t['packing']}{'' if t['dprime'] is None else t['dprime']}-{t['loading']}-mu{t['friction']:g}"
 
 

@@ -107,12 +107,16 @@ def locus_table(results):
 def _theory_axes(ax, packing, dprime, mu, lim):
     from balldem.experiments.sphere_loci import theory_curve
 
+    from balldem.experiments.sphere_loci import closed_gaps
+
     x, y, _, kind = theory_curve(packing, mu, dprime, num=721)
     yield_part = kind != 2
+    gaps = closed_gaps(packing, dprime)
     ax.plot(np.where(yield_part, x, np.nan), np.where(yield_part, y, np.nan), "k-", lw=1.2,
-            label="theory: 4.25" + (" + the lateral contacts" if packing == "fcc" else ""))
+            label="theory: 4.25" + ({(1, 2): " + the lateral contacts", (0,): " + the z contacts"}.get(gaps, "")))
     if packing == "fcc":
         ax.plot(np.where(kind == 2, x, np.nan), np.where(kind == 2, y, np.nan), "k:", lw=1, label="σz = 0 (no failure)")
+    if gaps and mu > 0:
         rx, ry, _, _ = theory_curve(packing, mu, dprime, num=721, completed=False)
         ax.plot(rx, ry, "--", color="0.6", lw=1, label="raw 4.25 ellipse (figs 4.4–4.6)")
     s = 0.85 * lim
@@ -133,10 +137,13 @@ def locus_pictures(results, out):
 
     html_parts = []
     for (packing, dprime, mu), rs in _groups(results).items():
+        if mu != 0.3:  # the other μ: in the fig 4.5 section
+            continue
         tag = packing + ("" if dprime is None else f"_{dprime:g}")
         for kind in ("locus", "flow"):
             fig, ax = plt.subplots(figsize=(6.2, 6.2))
-            lim = 0.95 if packing == "fcc" else 0.55
+            closed = packing == "fcc" or (dprime is not None and abs(dprime - 2 / 3) < 1e-9)
+            lim = 0.95 if closed else 0.55
             _theory_axes(ax, packing, dprime, mu, lim)
             for r in rs:
                 pt, th, fl = r["point"], r["theory"], r["flow"]
@@ -166,6 +173,247 @@ def locus_pictures(results, out):
                          + ("yield locus by stress probing" if kind == "locus" else "flow at failure"), fontsize=9)
             html_parts.append(_save(fig, out, f"{kind}_{tag}.png"))
     return "\n".join(html_parts)
+
+
+# ------------------------------------------------------------------ per figure (figs 4.4–4.6, 4.9, 4.10)
+def _same(a, b):
+    return (a is None and b is None) or (a is not None and b is not None and abs(a - b) < 1e-9)
+
+
+def _figure_groups(results, keys):
+    """The probed loci of ``keys`` ((packing, dprime, μ), chapter4.FIGURES) in that order."""
+    g = _groups(results)
+    out = []
+    for packing, dprime, mu in keys:
+        for (p2, d2, m2), rs in g.items():
+            if p2 == packing and _same(d2, dprime) and abs(m2 - mu) < 1e-12:
+                out.append(((packing, dprime, mu), rs))
+    return out
+
+
+def _dp(packing, dprime):
+    d = {"fcc": 2.0, "bcc": 1.0}.get(packing, dprime)
+    return "2/3" if abs(d - 2 / 3) < 1e-9 else f"{d:g}"
+
+
+def figure_table(results, keys):
+    """Figs 4.4–4.6: per probe the DEM r against the theory's on the same ray, the value
+    0.05 % past the peak, the flow's angle to the normal beside the theory's own."""
+    rows = ["<table><tr><th>packing</th><th>D′</th><th>μ</th><th>ω asked (°)</th><th>ω measured</th>"
+            "<th>DEM r</th><th>theory r</th><th>DEM − theory</th><th>0.05 % past the peak − theory</th>"
+            "<th>part of the locus</th><th>DEM flow − normal (°)</th><th>theory flow − normal (°)</th>"
+            "<th>flow 0.05 % past − normal (°)</th><th>half rate: r, flow angle</th><th>spin ωD/ε̇ at the peak</th>"
+            "<th>spin, sliding 0.05 % past</th></tr>"]
+    for (packing, dprime, mu), rs in _figure_groups(results, keys):
+        for r in rs:
+            pt, th, fl, rc = r["point"], r["theory"], r["flow"], r["rate_check"]
+            half = f"{_pct(rc['relative_change'])}, {_f(rc['half_rate_flow_angle_deg'], '+.2f')}°" if rc else "—"
+            end = "" if r["peaked"] else f" ({html.escape(pt['end'])})"
+            rows.append(f"<tr><td>{packing}</td><td>{_dp(packing, dprime)}</td><td>{mu:g}</td>"
+                        f"<td>{r['task']['omega_deg']:g}</td><td>{_f(pt['omega_deg'], '.2f')}</td>"
+                        f"<td>{_f(pt['r'], '.5f')}{end}</td><td>{_f(th['r'], '.5f')}</td><td>{_pct(th['difference'])}</td>"
+                        f"<td>{_pct(th.get('steady_difference'))}</td><td>{html.escape(th.get('part', ''))}</td>"
+                        f"<td>{_f(fl['angle_to_normal_deg'], '+.2f')}</td>"
+                        f"<td>{_f(th.get('flow_theory_angle_deg'), '+.2f')}</td>"
+                        f"<td>{_f(fl.get('steady_angle_to_normal_deg'), '+.2f')}</td><td>{half}</td>"
+                        f"<td>{_f(pt['spin_times_d_over_rate'], '.2g')}</td>"
+                        f"<td>{_f(pt.get('steady_spin_times_d_over_rate'), '.2g')}, "
+                        f"{_f(pt.get('steady_sliding_fraction'), '.2f')}</td></tr>")
+    rows.append("</table>")
+    return "\n".join(rows)
+
+
+def figure_summary(results, keys):
+    """One line per locus: the largest abs(DEM − theory) over its peaked probes, and the
+    largest abs(flow − normal) on the 4.25 ellipse and on the segments."""
+    rows = ["<table><tr><th>packing</th><th>D′</th><th>μ</th><th>probes (peaked)</th><th>max abs(DEM − theory)</th>"
+            "<th>max abs(flow − normal) on the 4.25 ellipse (°)</th><th>on the segments: DEM (theory) (°)</th></tr>"]
+    for (packing, dprime, mu), rs in _figure_groups(results, keys):
+        ok = [r for r in rs if r["peaked"] and math.isfinite(num(r["theory"]["difference"]))]
+        dmax = max((abs(num(r["theory"]["difference"])) for r in ok), default=math.nan)
+        ell = [abs(num(r["flow"]["angle_to_normal_deg"])) for r in ok if r["theory"]["part"] == "4.25 ellipse"]
+        seg = [r for r in ok if "segment" in r["theory"]["part"]]
+        segtxt = ", ".join(f"{num(r['flow']['angle_to_normal_deg']):+.1f} ({num(r['theory']['flow_theory_angle_deg']):+.1f})"
+                           for r in seg) or "—"
+        rows.append(f"<tr><td>{packing}</td><td>{_dp(packing, dprime)}</td><td>{mu:g}</td><td>{len(rs)} ({len(ok)})</td>"
+                    f"<td>{_pct(dmax)}</td><td>{_f(max(ell, default=math.nan), '.2f')}</td><td>{segtxt}</td></tr>")
+    rows.append("</table>")
+    return "\n".join(rows)
+
+
+def figure_picture(results, keys, out, name, title):
+    """The probed loci of a figure on one plane: each theory curve (completed where gaps are
+    closed; the raw 4.25 ellipse dashed) with its DEM points in the same colour."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from balldem.experiments.sphere_loci import E_POINTS, closed_gaps, theory_curve
+
+    groups = _figure_groups(results, keys)
+    if not groups:
+        return ""
+    fig, ax = plt.subplots(figsize=(7, 7))
+    for k, ((packing, dprime, mu), rs) in enumerate(groups):
+        col = f"C{k % 10}"
+        x, y, _, kind = theory_curve(packing, mu, dprime, num=721)
+        ax.plot(np.where(kind != 2, x, np.nan), np.where(kind != 2, y, np.nan), "-", color=col, lw=1.2,
+                label=f"{packing} D′ = {_dp(packing, dprime)}, μ = {mu:g}")
+        if closed_gaps(packing, dprime) and mu > 0:
+            rx, ry, _, _ = theory_curve(packing, mu, dprime, num=721, completed=False)
+            ax.plot(rx, ry, "--", color=col, lw=0.7, alpha=0.6)
+        for r in rs:
+            ax.plot([num(r["point"]["X"])], [num(r["point"]["Y"])], "o" if r["peaked"] else "x", color=col, ms=4)
+    for (vx, vy), lab in zip(E_POINTS, "zyx"):
+        ax.plot([0, 0.7 * vx], [0, 0.7 * vy], color="0.85", lw=0.8, zorder=0)
+        ax.text(0.74 * vx, 0.74 * vy, lab, color="0.5", ha="center", va="center")
+    ax.plot([0], [0], "k+")
+    ax.plot([], [], "ko", ms=4, label="DEM: peak of a probe (x: no failure)")
+    ax.plot([], [], "k--", lw=0.7, label="raw 4.25 ellipse (closed gaps)")
+    ax.set_aspect("equal")
+    ax.set_xlim(-1.0, 1.0)
+    ax.set_ylim(-0.8, 1.1)
+    ax.set_xlabel("X = √(3/2)(σy − σx)/I₁")
+    ax.set_ylabel("Y = (2σz − σy − σx)/(√2 I₁)")
+    ax.legend(fontsize=7, loc="lower left")
+    ax.set_title(title, fontsize=9)
+    return _save(fig, out, name)
+
+
+def figure_4_9_part(results, keys, out):
+    """Fig 4.9(b): the D′ = 2 locus, the DEM points and the DEM strain increments viewed
+    along the cone axis (balldem.theory.orthorhombic.axis_view_coordinates), the angles to
+    that view's normal beside the deviatoric-plane ones."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from balldem.experiments.sphere_loci import _cosines, _plane_point, theory_curve
+    from balldem.theory.orthorhombic import axis_view_coordinates
+
+    rows = ["<table><tr><th>packing</th><th>μ</th><th>ω (°)</th><th>part</th>"
+            "<th>deviatoric plane: DEM flow − normal (°)</th><th>theory flow − normal</th>"
+            "<th>viewed along the cone axis: DEM flow − normal (°)</th><th>theory flow − normal</th></tr>"]
+    pics = []
+    for (packing, dprime, mu), rs in _figure_groups(results, keys):
+        l, m, n = _cosines(packing, dprime)
+        fig, ax = plt.subplots(figsize=(6.2, 6.2))
+        x, y, _, kind = theory_curve(packing, mu, dprime, num=721)
+        pts = np.array([_plane_point(a, b) for a, b in zip(x, y)])
+        vx, vy = axis_view_coordinates(l, m, n, pts)
+        ax.plot(np.where(kind != 2, vx, np.nan), np.where(kind != 2, vy, np.nan), "k-", lw=1.2,
+                label="theory (completed), viewed along the cone axis")
+        for r in rs:
+            th, fl = r["theory"], r["flow"]
+            rows.append(f"<tr><td>{packing}</td><td>{mu:g}</td><td>{r['task']['omega_deg']:g}</td>"
+                        f"<td>{html.escape(th.get('part', ''))}</td><td>{_f(fl['angle_to_normal_deg'], '+.2f')}</td>"
+                        f"<td>{_f(th.get('flow_theory_angle_deg'), '+.2f')}</td>"
+                        f"<td>{_f(fl.get('axis_view_angle_to_normal_deg'), '+.2f')}</td>"
+                        f"<td>{_f(th.get('axis_view_flow_theory_angle_deg'), '+.2f')}</td></tr>")
+            if not r["peaked"]:
+                continue
+            p = np.array(axis_view_coordinates(l, m, n, _plane_point(num(r["point"]["X"]), num(r["point"]["Y"]))))
+            e = np.array(axis_view_coordinates(l, m, n, np.array([num(v) for v in fl["e_zyx"]])))
+            e = 0.12 * e / (np.linalg.norm(e) or 1.0)
+            ax.plot(*p, "o", color="tab:red", ms=4)
+            ax.annotate("", xy=tuple(p + e), xytext=tuple(p), arrowprops=dict(arrowstyle="->", color="tab:red", lw=1.2))
+            nrm = np.array([num(v) for v in th.get("axis_view_normal", (math.nan, math.nan))])
+            if np.all(np.isfinite(nrm)):
+                ax.annotate("", xy=tuple(p + 0.12 * nrm), xytext=tuple(p),
+                            arrowprops=dict(arrowstyle="->", color="0.4", lw=0.8, ls="--"))
+        ax.plot([0], [0], "k+")
+        ax.plot([], [], "-", color="tab:red", label="DEM strain increment, projected along the cone axis")
+        ax.plot([], [], "--", color="0.4", label="normal of the projected locus")
+        ax.set_aspect("equal")
+        ax.set_xlabel("√3 (σ/I₁)·v_X (v_X = cone axis × v_Y)")
+        ax.set_ylabel("√3 (σ/I₁)·v_Y (v_Y: z normal to the cone axis)")
+        ax.legend(fontsize=7, loc="lower left")
+        ax.set_title(f"Fig 4.9(b): {packing} D′ = {_dp(packing, dprime)}, μ = {mu:g}, viewed along the cone axis",
+                     fontsize=9)
+        pics.append(_save(fig, out, f"fig4_9_{packing}.png"))
+    rows.append("</table>")
+    return "\n".join(rows) + "\n".join(pics)
+
+
+def figure_4_10_part(results, keys, out):
+    """Fig 4.10: the 3-D strain increments against the cone's axis L (4.10: e·L = a + b + c
+    = 0, perpendicular) and the cone's outward normal N (normality would be 0°), for every
+    probe of the figure's packings; the picture: the σz ; √2σx plane at ω = 0° and 180°."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = ["<table><tr><th>packing</th><th>D′</th><th>μ</th><th>ω (°)</th><th>part</th>"
+            "<th>DEM dε to the cone axis (°)</th><th>theory (4.10)</th><th>DEM dε to the cone normal (°)</th>"
+            "<th>theory dε to the normal</th><th>DEM dε_v/‖dε‖</th></tr>"]
+    fig, ax = plt.subplots(figsize=(6.4, 6.4))
+    for k, ((packing, dprime, mu), rs) in enumerate(_figure_groups(results, keys)):
+        col = f"C{k}"
+        for r in rs:
+            th, fl, pt = r["theory"], r["flow"], r["point"]
+            rows.append(f"<tr><td>{packing}</td><td>{_dp(packing, dprime)}</td><td>{mu:g}</td>"
+                        f"<td>{r['task']['omega_deg']:g}</td><td>{html.escape(th.get('part', ''))}</td>"
+                        f"<td>{_f(fl.get('to_cone_axis_deg'), '.2f')}</td>"
+                        f"<td>{_f(th.get('flow_theory_to_cone_axis_deg'), '.2f')}</td>"
+                        f"<td>{_f(fl.get('to_cone_normal_deg'), '.2f')}</td>"
+                        f"<td>{_f(th.get('flow_theory_to_cone_normal_deg'), '.2f')}</td>"
+                        f"<td>{_f(fl.get('volumetric_over_norm'), '+.3f')}</td></tr>")
+            if r["task"]["omega_deg"] not in (0.0, 180.0) or not r["peaked"]:
+                continue
+            s = np.array([num(v) for v in pt["stress_zyx"]])
+            s = s / s.sum()
+            p = np.array([math.sqrt(2) * 0.5 * (s[1] + s[2]), s[0]])
+            ax.plot([0, 1.4 * p[0]], [0, 1.4 * p[1]], "-", color=col, lw=0.8)
+            ax.plot(*p, "o", color=col, ms=4)
+            e = np.array([num(v) for v in fl["e_zyx"]])
+            d = np.array([math.sqrt(2) * 0.5 * (e[1] + e[2]), e[0]])
+            d = 0.12 * d / (np.linalg.norm(d) or 1.0)
+            ax.annotate("", xy=tuple(p + d), xytext=tuple(p), arrowprops=dict(arrowstyle="->", color=col, lw=1.2))
+        ax.plot([], [], "-", color=col, label=f"{packing} D′ = {_dp(packing, dprime)}: DEM yield points (cones)")
+        ax_l = np.array([num(v) for v in rs[0]["theory"].get("cone_axis_zyx", (math.nan,) * 3)])
+        if np.all(np.isfinite(ax_l)):
+            ax.plot([0, 1.4 * math.sqrt(2) * ax_l[2] / ax_l.sum()], [0, 1.4 * ax_l[0] / ax_l.sum()], "--", color=col,
+                    lw=0.7)
+    ax.plot([0, 1 / math.sqrt(2)], [1, 0], color="0.8", lw=0.8, label="deviatoric plane I₁ = 1")
+    ax.set_aspect("equal")
+    ax.set_xlim(0, 1.0)
+    ax.set_ylim(0, 1.0)
+    ax.set_xlabel("√2 σx/I₁ (σx = σy)")
+    ax.set_ylabel("σz/I₁")
+    ax.legend(fontsize=7, loc="upper right")
+    ax.set_title("Fig 4.10: DEM yield points and strain increments (√2 dεx, dεz) at ω = 0°, 180°; "
+                 "dashed: the cone axes", fontsize=8)
+    rows.append("</table>")
+    return "\n".join(rows) + _save(fig, out, "fig4_10.png")
+
+
+def figures_part(results, out):
+    """The per-figure comparisons (chapter4.FIGURES)."""
+    from balldem.experiments.chapter4 import FIGURES
+
+    parts = []
+    titles = {"4.4": "Fig 4.4: the loci of D′ = 1 (bcc) and the limits D′ = 2 (fcc) and 2/3, μ = 0.3",
+              "4.5": "Fig 4.5: the effect of interparticle friction (fcc D′ = 2 and bcc)",
+              "4.6": "Fig 4.6: the loci of body-centred tetragonal packings, μ = 0.3"}
+    for key in ("4.4", "4.5", "4.6"):
+        keys = FIGURES[key]
+        parts += [f"<h3>{html.escape(titles[key])}</h3>", figure_summary(results, keys), figure_table(results, keys)]
+        if key == "4.5":
+            parts.append(figure_picture(results, [k for k in keys if k[0] == "fcc"], out, "fig4_5_fcc.png",
+                                        "Fig 4.5: fcc (D′ = 2) at several μ: theory and DEM"))
+            parts.append(figure_picture(results, [k for k in keys if k[0] == "bcc"], out, "fig4_5_bcc.png",
+                                        "Fig 4.5: bcc (D′ = 1) at several μ: circles r = μ and DEM"))
+        else:
+            parts.append(figure_picture(results, keys, out, f"fig{key.replace('.', '_')}.png",
+                                        titles[key] + ": theory and DEM"))
+    parts += ["<h3>Fig 4.9: the D′ = 2 locus viewed along the cone axis, with the strain increments</h3>",
+              figure_4_9_part(results, FIGURES["4.9"], out),
+              "<h3>Fig 4.10: the yield cones and the strain increments in 3-D</h3>",
+              figure_4_10_part(results, FIGURES["4.10"], out)]
+    return "\n".join(parts)
 
 
 # ------------------------------------------------------------------ softening
@@ -268,6 +516,14 @@ def write(out, data):
               "projected along (1, 1, 1), against the outward normal to the theory's locus and against the 4.10 "
               "strain increment of the theory's mechanism at that point.</p>",
               locus_pictures(results, out),
+              "<h2>3b. The loci and the flow figure by figure (figs 4.4–4.6, 4.9, 4.10)</h2>",
+              "<p>Each probed locus against the theory's on the same ray, grouped as the thesis's figures. "
+              "D′ = 2/3 (printed 0.6 in the thesis) has the gap V closed: its z contacts carry any σz, so the "
+              "4.25 ellipse holds on θ ∈ [90°, 270°] only and is completed by segments to σ/I₁ = e_z, as the "
+              "fcc's by its lateral contacts (sphere_loci.py). ‘0.05 % past the peak’: r where the probe stopped, "
+              "0.05 % of the minor axis's extension after the peak; on the fcc's segments at μ ≥ 0.3 the peak "
+              "is a transient overshoot of the friction forces and this value is the settled one.</p>",
+              figures_part(results, out),
               "<h2>4. Softening of the body-centred tetragonal family (fig 4.12)</h2>",
               softening_part(results, out),
               "<h2>5. A finite sample like Rowe's (1962) triaxial test</h2>",
