@@ -114,11 +114,15 @@ def coulomb(fx, fy, fz, fmax, ks, vtx, vty, vtz, beta, track_energy):
 # array with a row of PB columns per quantity, the row at a constant offset, so that the
 # compiler sees the rows of a block cannot overlap.
 PB = 64
+# the rows' offsets in ``W`` (row × PB), unsigned, as every index of the kernels: numba then
+# indexes without the negative-index wraparound (a compare and a select per load or store)
+_ROWS = [np.uint64(k * PB) for k in range(34)]
 (Q_DX, Q_DY, Q_DZ, Q_RI, Q_RJ, Q_KN, Q_KS, Q_MU, Q_COH, Q_DVX, Q_DVY, Q_DVZ, Q_WIX, Q_WIY, Q_WIZ,
- Q_WJX, Q_WJY, Q_WJZ, Q_FSX, Q_FSY, Q_FSZ) = range(21)
+ Q_WJX, Q_WJY, Q_WJZ, Q_FSX, Q_FSY, Q_FSZ) = _ROWS[:21]
 # the law's results (the stored shear force over its input)
-(Q_FX, Q_FY, Q_FZ, Q_QX, Q_QY, Q_QZ, Q_AI, Q_AJ, Q_FN, Q_OV, Q_EF, Q_ED, Q_ET) = range(21, 34)
+(Q_FX, Q_FY, Q_FZ, Q_QX, Q_QY, Q_QZ, Q_AI, Q_AJ, Q_FN, Q_OV, Q_EF, Q_ED, Q_ET) = _ROWS[21:34]
 NQ = 34
+U1 = np.uint64(1)
 
 
 @njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
@@ -126,11 +130,11 @@ def _block_law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, 
     """The contact law (module docstring) of the nq pairs gathered in ``W``; ``uniform``:
     every pair has the materials kn0, ks0, mu0, coh0 (one type), not gathered."""
     for q in range(nq):
-        dx = W[Q_DX * PB + q]
-        dy = W[Q_DY * PB + q]
-        dz = W[Q_DZ * PB + q]
-        ri = W[Q_RI * PB + q]
-        rj = W[Q_RJ * PB + q]
+        dx = W[Q_DX + q]
+        dy = W[Q_DY + q]
+        dz = W[Q_DZ + q]
+        ri = W[Q_RI + q]
+        rj = W[Q_RJ + q]
         d = np.sqrt(dx * dx + dy * dy + dz * dz)
         inv = 1.0 / d
         u = (ri + rj) - d
@@ -140,19 +144,19 @@ def _block_law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, 
             mu = mu0
             coh = coh0
         else:
-            kn = W[Q_KN * PB + q]
-            ks = W[Q_KS * PB + q]
-            mu = W[Q_MU * PB + q]
-            coh = W[Q_COH * PB + q]
-        dvx = W[Q_DVX * PB + q]
-        dvy = W[Q_DVY * PB + q]
-        dvz = W[Q_DVZ * PB + q]
-        wxi = W[Q_WIX * PB + q]
-        wyi = W[Q_WIY * PB + q]
-        wzi = W[Q_WIZ * PB + q]
-        wxj = W[Q_WJX * PB + q]
-        wyj = W[Q_WJY * PB + q]
-        wzj = W[Q_WJZ * PB + q]
+            kn = W[Q_KN + q]
+            ks = W[Q_KS + q]
+            mu = W[Q_MU + q]
+            coh = W[Q_COH + q]
+        dvx = W[Q_DVX + q]
+        dvy = W[Q_DVY + q]
+        dvz = W[Q_DVZ + q]
+        wxi = W[Q_WIX + q]
+        wyi = W[Q_WIY + q]
+        wzi = W[Q_WIZ + q]
+        wxj = W[Q_WJX + q]
+        wyj = W[Q_WJY + q]
+        wzj = W[Q_WJZ + q]
         nx = dx * inv
         ny = dy * inv
         nz = dz * inv
@@ -173,7 +177,7 @@ def _block_law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, 
         vtx = vx - vn * nx
         vty = vy - vn * ny
         vtz = vz - vn * nz
-        fsx, fsy, fsz = shear_update(W[Q_FSX * PB + q], W[Q_FSY * PB + q], W[Q_FSZ * PB + q], rx, ry, rz, tw,
+        fsx, fsy, fsz = shear_update(W[Q_FSX + q], W[Q_FSY + q], W[Q_FSZ + q], rx, ry, rz, tw,
                                      nx, ny, nz, vtx, vty, vtz, ks, dt)
         fn = kn * u
         fmax = mu * fn + coh
@@ -190,34 +194,36 @@ def _block_law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, 
         fty = fsy - bk * vty
         ftz = fsz - bk * vtz
         fnt = fn - beta * kn * vn
-        W[Q_FSX * PB + q] = fsx
-        W[Q_FSY * PB + q] = fsy
-        W[Q_FSZ * PB + q] = fsz
-        W[Q_FN * PB + q] = fn
-        W[Q_FX * PB + q] = fnt * nx + ftx
-        W[Q_FY * PB + q] = fnt * ny + fty
-        W[Q_FZ * PB + q] = fnt * nz + ftz
-        W[Q_QX * PB + q] = ny * ftz - nz * fty
-        W[Q_QY * PB + q] = nz * ftx - nx * ftz
-        W[Q_QZ * PB + q] = nx * fty - ny * ftx
-        W[Q_AI * PB + q] = ai
-        W[Q_AJ * PB + q] = aj
-        W[Q_OV * PB + q] = u - overlap_limit * min(ri, rj)
+        W[Q_FSX + q] = fsx
+        W[Q_FSY + q] = fsy
+        W[Q_FSZ + q] = fsz
+        W[Q_FN + q] = fn
+        W[Q_FX + q] = fnt * nx + ftx
+        W[Q_FY + q] = fnt * ny + fty
+        W[Q_FZ + q] = fnt * nz + ftz
+        W[Q_QX + q] = ny * ftz - nz * fty
+        W[Q_QY + q] = nz * ftx - nx * ftz
+        W[Q_QZ + q] = nx * fty - ny * ftx
+        W[Q_AI + q] = ai
+        W[Q_AJ + q] = aj
+        W[Q_OV + q] = u - overlap_limit * min(ri, rj)
         if track_energy:
-            W[Q_EF * PB + q] = fmax * (f - fmax) / ks if sliding else 0.0
-            W[Q_ED * PB + q] = beta * kn * vn * vn * dt
-            W[Q_ET * PB + q] = 0.0 if sliding else beta * ks * (vtx * vtx + vty * vty + vtz * vtz) * dt
+            W[Q_EF + q] = fmax * (f - fmax) / ks if sliding else 0.0
+            W[Q_ED + q] = beta * kn * vn * vn * dt
+            W[Q_ET + q] = 0.0 if sliding else beta * ks * (vtx * vtx + vty * vty + vtz * vtz) * dt
 
 
 @njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def _block_scatter(W, WK, nq, start, pj, P, out, bad, track_energy, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric,
                    e_damp):
     """Sums the forces of the nq pairs of the block into ``out`` in the list's order: on j
-    as each pair comes, on i (``row``, its sums carried in fxi … mzi) when its row ends."""
+    as each pair comes, on i (``row``, its sums carried in fxi … mzi) when its row ends.
+    Every index is unsigned (no wraparound code); ``row_end`` is the end of row's pairs."""
+    row_end = np.uint64(start[row + U1])
     for q in range(nq):
         k = WK[q]
         j = np.uint64(pj[k])
-        if k >= start[row + 1]:
+        if k >= row_end:
             # (a row without contacts adds zeros)
             out[0, row] += fxi
             out[1, row] += fyi
@@ -225,33 +231,35 @@ def _block_scatter(W, WK, nq, start, pj, P, out, bad, track_energy, row, fxi, fy
             out[3, row] += mxi
             out[4, row] += myi
             out[5, row] += mzi
-            row += 1
-            while k >= start[row + 1]:
-                row += 1
+            row += U1
+            row_end = np.uint64(start[row + U1])
+            while k >= row_end:
+                row += U1
+                row_end = np.uint64(start[row + U1])
             fxi = 0.0
             fyi = 0.0
             fzi = 0.0
             mxi = 0.0
             myi = 0.0
             mzi = 0.0
-        P[P_FSX, k] = W[Q_FSX * PB + q]
-        P[P_FSY, k] = W[Q_FSY * PB + q]
-        P[P_FSZ, k] = W[Q_FSZ * PB + q]
-        P[P_FN, k] = W[Q_FN * PB + q]
+        P[P_FSX, k] = W[Q_FSX + q]
+        P[P_FSY, k] = W[Q_FSY + q]
+        P[P_FSZ, k] = W[Q_FSZ + q]
+        P[P_FN, k] = W[Q_FN + q]
         if track_energy:
-            e_fric += W[Q_EF * PB + q]
-            e_damp += W[Q_ED * PB + q]
-            e_damp += W[Q_ET * PB + q]
-        if W[Q_OV * PB + q] > 0.0:
-            bad[0] = k + 1
-        fx = W[Q_FX * PB + q]
-        fy = W[Q_FY * PB + q]
-        fz = W[Q_FZ * PB + q]
-        qx = W[Q_QX * PB + q]
-        qy = W[Q_QY * PB + q]
-        qz = W[Q_QZ * PB + q]
-        ai = W[Q_AI * PB + q]
-        aj = W[Q_AJ * PB + q]
+            e_fric += W[Q_EF + q]
+            e_damp += W[Q_ED + q]
+            e_damp += W[Q_ET + q]
+        if W[Q_OV + q] > 0.0:
+            bad[0] = k + U1
+        fx = W[Q_FX + q]
+        fy = W[Q_FY + q]
+        fz = W[Q_FZ + q]
+        qx = W[Q_QX + q]
+        qy = W[Q_QY + q]
+        qz = W[Q_QZ + q]
+        ai = W[Q_AI + q]
+        aj = W[Q_AJ + q]
         out[0, j] += fx
         out[1, j] += fy
         out[2, j] += fz
@@ -296,23 +304,24 @@ def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, 
     order, so that the sums, and the results, are those of one pair after the other."""
     e_fric = 0.0
     e_damp = 0.0
-    row = i0  # the row of the sums fxi … mzi (a row's pairs follow those of the rows before)
+    row = np.uint64(i0)  # the row of the sums fxi … mzi (a row's pairs follow those of the rows before)
     fxi = 0.0
     fyi = 0.0
     fzi = 0.0
     mxi = 0.0
     myi = 0.0
     mzi = 0.0
-    nq = 0
+    nq = np.uint64(0)
     # one type of pair (one material): its constants, not a gather per pair
     uniform = KN.shape[0] == 1 and KN.shape[1] == 1
     kn0 = KN[0, 0]
     ks0 = KS[0, 0]
     mu0 = MU[0, 0]
     coh0 = COH[0, 0]
-    for i in range(i0, i1):
-        k0 = start[i]
-        k1 = start[i + 1]
+    # every index unsigned: numba indexes with it without the negative-index wraparound
+    for i in range(np.uint64(i0), np.uint64(i1)):
+        k0 = np.uint64(start[i])
+        k1 = np.uint64(start[i + U1])
         if k0 == k1:
             continue
         xi = D[X, i]
@@ -327,7 +336,6 @@ def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, 
         wzi = D[WZ, i]
         ti = dtype[i]
         for k in range(k0, k1):
-            # unsigned: numba indexes with it without the negative-index wraparound
             j = np.uint64(pj[k])
             c = np.uint64(pimg[k])
             dx = D[X, j] + SHIFT[c, 0] - xi
@@ -344,39 +352,39 @@ def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, 
                 continue
             if not uniform:
                 tj = dtype[j]
-                W[Q_KN * PB + nq] = KN[ti, tj]
-                W[Q_KS * PB + nq] = KS[ti, tj]
-                W[Q_MU * PB + nq] = MU[ti, tj]
-                W[Q_COH * PB + nq] = COH[ti, tj]
-            W[Q_DX * PB + nq] = dx
-            W[Q_DY * PB + nq] = dy
-            W[Q_DZ * PB + nq] = dz
-            W[Q_RI * PB + nq] = ri
-            W[Q_RJ * PB + nq] = rj
-            W[Q_DVX * PB + nq] = D[VX, j] - vxi
-            W[Q_DVY * PB + nq] = D[VY, j] - vyi
-            W[Q_DVZ * PB + nq] = D[VZ, j] - vzi
-            W[Q_WIX * PB + nq] = wxi
-            W[Q_WIY * PB + nq] = wyi
-            W[Q_WIZ * PB + nq] = wzi
-            W[Q_WJX * PB + nq] = D[WX, j]
-            W[Q_WJY * PB + nq] = D[WY, j]
-            W[Q_WJZ * PB + nq] = D[WZ, j]
-            W[Q_FSX * PB + nq] = P[P_FSX, k]
-            W[Q_FSY * PB + nq] = P[P_FSY, k]
-            W[Q_FSZ * PB + nq] = P[P_FSZ, k]
+                W[Q_KN + nq] = KN[ti, tj]
+                W[Q_KS + nq] = KS[ti, tj]
+                W[Q_MU + nq] = MU[ti, tj]
+                W[Q_COH + nq] = COH[ti, tj]
+            W[Q_DX + nq] = dx
+            W[Q_DY + nq] = dy
+            W[Q_DZ + nq] = dz
+            W[Q_RI + nq] = ri
+            W[Q_RJ + nq] = rj
+            W[Q_DVX + nq] = D[VX, j] - vxi
+            W[Q_DVY + nq] = D[VY, j] - vyi
+            W[Q_DVZ + nq] = D[VZ, j] - vzi
+            W[Q_WIX + nq] = wxi
+            W[Q_WIY + nq] = wyi
+            W[Q_WIZ + nq] = wzi
+            W[Q_WJX + nq] = D[WX, j]
+            W[Q_WJY + nq] = D[WY, j]
+            W[Q_WJZ + nq] = D[WZ, j]
+            W[Q_FSX + nq] = P[P_FSX, k]
+            W[Q_FSY + nq] = P[P_FSY, k]
+            W[Q_FSZ + nq] = P[P_FSZ, k]
             WK[nq] = k
-            nq += 1
+            nq += U1
             if nq == PB:
                 row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp = _block(
                     W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0, row,
                     fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp)
-                nq = 0
+                nq = np.uint64(0)
     if nq > 0:
         row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp = _block(
             W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0, row, fxi,
             fyi, fzi, mxi, myi, mzi, e_fric, e_damp)
-    if row < i1:
+    if row < np.uint64(i1):
         out[0, row] += fxi
         out[1, row] += fyi
         out[2, row] += fzi

@@ -55,7 +55,7 @@ class WorkKernel(NamedTuple):
     S: np.ndarray  # (chunks, 5, longest row) per-chunk scratch of the pair kernel's first pass
     SK: np.ndarray  # (chunks, longest row) its pair indices
     W: np.ndarray  # (chunks, NQ·PB) per-chunk scratch of the fixed box's pair kernel (:mod:`balldem.spheres.contact`)
-    WK: np.ndarray  # (chunks, PB) its pair indices
+    WK: np.ndarray  # (chunks, PB) its pair indices (unsigned, as every index of that kernel)
 
 
 def spatial_permutation(D, n):
@@ -143,7 +143,7 @@ class Stepper:
             self._SK = np.zeros((shape[0], shape[2]), np.int64)
         if self._W is None or self._W.shape[0] != shape[0]:
             self._W = np.zeros((shape[0], NQ * PB))
-            self._WK = np.zeros((shape[0], PB), np.int64)
+            self._WK = np.zeros((shape[0], PB), np.uint64)
         return self._S, self._SK, self._W, self._WK
 
     def run(self, ncycles, dt):
