@@ -147,6 +147,10 @@ def disc_pairs_range(i0, i1, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH,
         mi = 0.0
         for k in range(k0, k1):
             j = pj[k]
+            if j < 0:
+                # never taken: it tells the compiler that j indexes from the front, which removes numba's
+                # negative-index wrap-around from every load and store through j (about a tenth of the pass)
+                continue
             dx = D[X, j] - xi
             dy = D[Y, j] - yi
             rj = D[RADIUS, j]
