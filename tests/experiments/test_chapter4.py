@@ -4,11 +4,13 @@ cores: marked slow; a smoke test of five runs in this process stays in the defau
 suite."""
 
 import json
+import math
 
 import pytest
 
 from balldem.cli.main import main
 from balldem.experiments import chapter4
+from balldem.experiments.chapter4.values import num
 
 
 #: probes whose peak is explained to lie more than 1 % off the theory (docs/experiments/chapter4.md): the
@@ -28,7 +30,8 @@ def _check(out, names):
     assert index.count("data:image/png;base64,") == len(pngs)  # self-contained
     data = json.loads((out / "results.json").read_text())
     assert all(r["status"] == "ok" for r in data["results"])
-    probes = [r for r in data["results"] if r["task"]["part"] == "probe" and r["peaked"]]
+    probes = [r for r in data["results"] if r["task"]["part"] == "probe" and r["peaked"]
+              and math.isfinite(num(r["theory"]["r"]))]  # cph off ω = 0: no theory (docs/experiments/chapter4.md)
     assert probes
     for r in probes:
         if r["id"] in OVERSHOOT:
@@ -66,6 +69,9 @@ def test_reproduce_chapter4_quick(tmp_path):
     assert main(["reproduce", "chapter4", "--quick", "--out", str(out)]) == 0
     data = _check(out, ("locus_fcc.png", "locus_bcc.png", "flow_fcc.png", "flow_bcc.png", "softening.png",
                         "fig4_4.png", "fig4_5_fcc.png", "fig4_5_bcc.png", "fig4_6.png", "fig4_9_fcc.png",
-                        "fig4_10.png"))
+                        "fig4_10.png", "cph_locus.png"))
     ids = {r["id"] for r in data["results"]}
-    assert {"probe-bcc-w30-mu0.5", "probe-fcc-w60-mu0", "probe-bct0.666667-w90", "probe-bct0.8-w0"} <= ids
+    assert {"probe-bcc-w30-mu0.5", "probe-fcc-w60-mu0", "probe-bct0.666667-w90", "probe-bct0.8-w0",
+            "probe-cph-w0", "probe-cph-w90"} <= ids
+    cph0 = [r for r in data["results"] if r["id"] == "probe-cph-w0"][0]  # Dantu 3.30, the one cph point
+    assert abs(cph0["theory"]["difference"]) < 0.01

@@ -154,3 +154,13 @@ def test_d23_segment_point_is_quasi_static():
     assert r.rate_check["converged"]  # measured −0.16 % at half the rate
     assert abs(r.rate_check["half_rate_flow_angle_deg"] - r.flow["angle_to_normal_deg"]) < 0.5
     assert np.isfinite(r.flow["axis_view_angle_to_normal_deg"])
+
+
+def test_cph_has_only_dantus_point():
+    # the thesis gives no cph locus: the one theory point is Dantu's 3.30 on ω = 0 (hexad axis z), r =
+    # √2 (R − 1)/(R + 2) with R = 4(√2 + μ)/(√2 − 2μ) (measured −0.018 % at μ = 0.3); elsewhere no theory
+    R = 4 * (math.sqrt(2) + 0.3) / (math.sqrt(2) - 0.6)
+    assert sl.theory_at_ray("cph", 0.3, 0.0)["r"] == pytest.approx(math.sqrt(2) * (R - 1) / (R + 2), rel=1e-12)
+    assert math.isnan(sl.theory_at_ray("cph", 0.3, math.radians(90))["r"])
+    r = sl.probe("cph", 0.3, 0.0)
+    assert r.peaked and abs(r.theory["difference"]) < 0.01

@@ -53,7 +53,46 @@ derived here from 4.25 and the lateral contacts' normal forces (4.13), and close
 tension cut-off σz = 0 (no mechanism of the family shortens x or y, so the array has
 no finite strength there: z extension).  ``fcc_completed`` is that curve; on its
 segments the flow (the end mechanism) is *not* normal: ``e·(e_y − σ/I₁) = −μF ≠ 0``
-(4.19, 4.25), so the 4.10 flow is normal on the arc and not on the segments.
+(4.19, 4.25), so the 4.10 flow is normal on the arc and not on the segments (at μ = 0
+it is normal there too, and the arc shrinks to the vertex (0, 1/√8): a triangle).
+
+**The D′ = 2/3 limit** (4.26, printed "0.6" in the thesis; spec README) is the other
+closed-gap case: l = 1/2, the gap V closed, the z neighbours touch and carry any σ_zz.
+A mechanism may not shorten z (c ≤ 0 in 4.10: θ in [90°, 270°]); the 4.25 arc holds
+there, and from its ends (θ = ±90°, z rigid) segments run to the uniaxial point
+σ/I₁ = e_z, the vertex where σx = σy = 0 (the same construction as the fcc's; on ω = 0
+the path reaches σx = 0 at r = √2 without failing).  :func:`closed_gaps` names the
+case, :func:`theory_curve` draws it.
+
+**The coverage and what it found** (the chapter-4 series, ``balldem reproduce chapter4``,
+docs/experiments/chapter4.md: figs 4.4 (D′ = 2, 1, 2/3), 4.5 (fcc at μ = 0, 0.1, 0.3,
+0.5; bcc at 0.1, 0.3, 0.5), 4.6 (D′ = 2, 1.5, 1.2, 1, 0.8, 2/3), 4.9 and 4.10):
+
+* every peak lies within 0.61 % of the theory on its ray except the fcc's lateral-contact
+  segment at μ = 0.5 (ω = 50–80°: up to +2.1 %).  There the peak is a transient: when the
+  x contacts open, the inclined contacts start sliding with their friction forces still
+  in the direction set on the elastic path, not along the slip (4.25 assumes the latter);
+  as they slide the forces turn to the slip and r settles on the theory (−0.065 % at
+  ω = 60°, 0.05 % later).  The overshoot is the same at half the rate and at ten times
+  the stiffness, where it decays ten times faster (a slip of the order of the elastic
+  tangential displacement).  ``point["steady_r"]`` and ``theory["steady_difference"]``
+  hold the value where the probe stopped (``post_peak_strain`` past the peak);
+* on the axisymmetric rays (ω = 0, the two minor stresses tied) some arrays leave the
+  theory's irrotational mechanism soon after the peak: the spins grow from round-off
+  (ωD/ε̇ from 10⁻¹² to 10⁻²) and a weaker rolling mechanism takes over (bct D′ = 0.8:
+  −19.6 % 0.05 % past the peak; bcc at μ = 0.5: the cell then collapses, which ends the
+  probe); the peak itself is on the theory (−0.07 %, −0.03 %);
+* the deviatoric flow is normal on every 4.25 arc (all μ, all D′) and follows the end
+  mechanism's non-normal flow on the segments (fcc: +9.96° at μ = 0.3, +16° at 0.5; D′ =
+  2/3: −11.3°); the 3-D increment is perpendicular to the cone axis (4.10: e·L = a + b
+  + c = 0) and off the cone's normal by the theory's angle (14–27°): the meridional
+  non-normality of fig 4.10 (``flow["to_cone_axis_deg"]``, ``flow["to_cone_normal_deg"]``);
+  viewed along the cone axis (fig 4.9(b), ``flow["axis_view_angle_to_normal_deg"]``) the
+  fcc's arc flow is normal too.
+
+**μ = 0**: the fcc probe is meaningful (the triangle above); the bcc's locus is the point
+r = 0 (4.25: σ/I₁ = L = (1, 1, 1)/3), it has no deviatoric strength to probe, and the
+frictionless bcc array does not survive the probe (its cell collapses), so it is not run.
 """
 
 from __future__ import annotations
@@ -70,7 +109,7 @@ from balldem.experiments import sphere_arrays as sa
 #: the unit vectors of the deviatoric plane in (z, y, x), as balldem.theory.orthorhombic.locus
 U_Y = np.array([2.0, -1.0, -1.0]) / math.sqrt(6.0)
 U_X = np.array([0.0, 1.0, -1.0]) / math.sqrt(2.0)
-LOCUS_PACKINGS = ("fcc", "bcc", "bct")
+LOCUS_PACKINGS = ("fcc", "bcc", "bct", "cph")
 #: the record's columns
 COLUMNS = {
     "cycle": "cycles since the start of the probe",
@@ -111,6 +150,7 @@ class ProbeParameters:
     cell_stress: float = 100.0
     stiffness_ratio: float = 1e4
     threads: int = 1
+    cells: tuple | None = None  # unit cells along (x, y, z); None: the fewest the neighbour search allows
 
     def resolved(self):
         p = self
@@ -140,7 +180,7 @@ class ProbeParameters:
         return sa.ArrayParameters(packing=self.packing, friction=self.friction, dprime=self.dprime,
                                   fix_spin=self.fix_spin, inertial_number=self.inertial_number,
                                   cell_stress=self.cell_stress, stiffness_ratio=self.stiffness_ratio,
-                                  threads=self.threads).resolved()
+                                  threads=self.threads, cells=self.cells).resolved()
 
 
 @dataclass
@@ -285,6 +325,20 @@ def angle_deg(a, b):
     return math.degrees(math.acos(max(-1.0, min(1.0, float(a @ b)))))
 
 
+def cph_theory_at_ray(mu, omega):
+    """The close-packed hexagonal array (hexad axis along z) has no deviatoric locus in the
+    thesis or in :mod:`balldem.theory`: only Dantu's axisymmetric compression along the
+    hexad axis (3.30, R = σz/σx = 4(√2 + μ)/(√2 − 2μ)), the point r = √2 (R − 1)/(R + 2)
+    on ω = 0 (within 0.5° of it); elsewhere r = nan."""
+    from balldem.theory.classical import dantu_cph
+
+    if abs(math.degrees(omega)) < 0.5:
+        R = float(dantu_cph(mu))
+        r = math.sqrt(2.0) * (R - 1.0) / (R + 2.0)
+        return {"r": r, "X": 0.0, "Y": r, "part": "Dantu 3.30 (axisymmetric, σ1 along the hexad axis): the only cph point"}
+    return {"r": math.nan, "part": "no theory: the thesis gives no cph locus"}
+
+
 def theory_at_ray(packing, mu, omega, dprime=None, completed=True, num=4001):
     """The theory's locus point on the ray ω: r, X, Y, the outward normal, the theory's
     flow there (4.10 of the mechanism θ of the point, projected on the deviatoric plane)
@@ -299,6 +353,8 @@ def theory_at_ray(packing, mu, omega, dprime=None, completed=True, num=4001):
     directions: ``vertex_normals`` holds its two edges."""
     from balldem.theory.orthorhombic import axis_view_coordinates, cone_axis, strain_increment_vector
 
+    if packing == "cph":
+        return cph_theory_at_ray(mu, omega)
     x, y, theta, kind = theory_curve(packing, mu, dprime, num=num, completed=completed)
     r, i, s = ray_hit(x, y, omega, far=not completed)
     if i < 0 or kind[i] == 2 or kind[i + 1] == 2 and s > 0.5:
@@ -322,7 +378,8 @@ def theory_at_ray(packing, mu, omega, dprime=None, completed=True, num=4001):
 
     nx, ny = seg_normal(i) or seg_normal(neighbour(i, 1))
     vertex = None
-    if s < 1e-6 or s > 1 - 1e-6:  # at a vertex of the polyline: is the direction broken there?
+    seglen = math.hypot(x[i + 1] - x[i], y[i + 1] - y[i])
+    if min(s, 1 - s) * seglen < 1e-4 * r:  # at a vertex of the polyline: is the direction broken there?
         j = neighbour(i, -1) if s < 0.5 else neighbour(i, 1)
         other = seg_normal(j)
         if other is not None and abs(signed_angle((nx, ny), other)) > 1.0:
@@ -356,7 +413,8 @@ def theory_at_ray(packing, mu, omega, dprime=None, completed=True, num=4001):
            "axis_view_flow_theory_angle_deg": signed_angle(n_ax, f_ax)}
     if vertex is not None:  # the normal is a cone of directions: no single axis-view normal
         out["vertex_normals"] = vertex
-        out["part"] += ", at a vertex"
+        out["part"] = ("vertex (μ = 0: the 4.25 arc shrunk to the cone axis's trace)" if mu == 0
+                       else out["part"] + ", at a corner")
         out["axis_view_normal"] = (math.nan, math.nan)
         out["axis_view_flow_theory_angle_deg"] = math.nan
     return out
@@ -468,14 +526,23 @@ def _probe(p):
     row(0)
     done, best, best_strain, compressive = 0, -1.0, 0.0, True
     cap = 3 * int(math.ceil(math.log(1.0 + p.max_strain / 100.0) / (rate * m.timestep)))
-    while compressive and done < cap:
+    collapsed = False
+    while compressive and done < cap and not collapsed:
         for _ in range(p.record_every // p.update):
-            m.cycle(p.update)
+            try:
+                m.cycle(p.update)
+            except InputError as exc:  # the cell became too thin for the neighbour search: a collapse
+                if "periodic" not in str(exc):
+                    raise
+                collapsed = True
+                break
             done += p.update
             sig, _ = _stress_zyx(m)
             compressive = control(sig)
             if not compressive:  # the path reached σ = 0 on an axis: no failure in compression
                 break
+        if collapsed and len(rows) > 1:  # the state at the failure is not recorded
+            break
         row(done)
         e = rows[-1][1]
         if rows[-1][8] > best:
@@ -484,7 +551,9 @@ def _probe(p):
             break
     rec = np.array(rows, RECORD_DTYPE)
     kp = int(np.argmax(rec["r"]))
-    peaked = bool(compressive and rec["minor_extension_pct"][-1] - rec["minor_extension_pct"][kp] >= p.post_peak_strain)
+    # a peak: post_peak_strain past it, or a collapse of the cell after r had fallen 0.5 % from it
+    peaked = bool(compressive and (rec["minor_extension_pct"][-1] - rec["minor_extension_pct"][kp] >= p.post_peak_strain
+                                   or collapsed and rec["r"][-1] < 0.995 * rec["r"][kp]))
     ke = int(np.searchsorted(rec["minor_extension_pct"], rec["minor_extension_pct"][kp] + p.flow_strain))
     ke = min(max(ke, kp + 1), len(rec) - 1)
     de = -(mats[ke] @ np.linalg.inv(mats[kp]) - np.eye(3))
@@ -498,7 +567,8 @@ def _probe(p):
           "mean_over_s0": float(rec["mean_over_s0"][kp]), "max_shear_over_s0": float(rec["max_shear"].max() / s0),
           "sliding_fraction": float(rec["sliding_fraction"][kp]),
           "spin_times_d_over_rate": float(rec["spin"][kp] * ap.diameter / rate)}
-    pt["end"] = ("peak" if peaked else "the path reached σ = 0 on an axis (no failure in compression)"
+    pt["end"] = ("peak, then the cell collapsed (too thin for the neighbour search)" if peaked and collapsed
+                 else "peak" if peaked else "the cell collapsed (too thin for the neighbour search)" if collapsed else "the path reached σ = 0 on an axis (no failure in compression)"
                  if not compressive else f"no peak to {p.max_strain:g} %")
     th = theory_at_ray(p.packing, mu, math.radians(pt["omega_deg"]), p.dprime)
 
@@ -507,6 +577,10 @@ def _probe(p):
         d = 0.5 * (d + d.T)
         return np.array([d[2, 2], d[1, 1], d[0, 0]])
 
+    # the early flow: the first quarter of flow_strain past the peak (before a rolling mode grows)
+    k4 = int(np.searchsorted(rec["minor_extension_pct"], rec["minor_extension_pct"][kp] + 0.25 * p.flow_strain))
+    k4 = min(max(k4, kp + 1), len(rec) - 1)
+    e_early = increment(kp, k4)
     # the steady flow: the last flow_strain of the record (post_peak_strain past the peak)
     ks = int(np.searchsorted(rec["minor_extension_pct"], rec["minor_extension_pct"][-1] - p.flow_strain))
     ks = min(max(ks, kp), len(rec) - 2)
@@ -518,8 +592,21 @@ def _probe(p):
     flow = {"e_zyx": [float(v) for v in e], "dX": fx, "dY": fy, "noncoaxiality": off,
             "volumetric_over_norm": float(e.sum() / np.linalg.norm(e)),
             "over_minor_extension_pct": float(rec["minor_extension_pct"][ke] - rec["minor_extension_pct"][kp]),
-            "steady_e_zyx": [float(v) for v in e_st]}
-    if math.isfinite(th["r"]) and peaked:
+            "steady_e_zyx": [float(v) for v in e_st], "early_e_zyx": [float(v) for v in e_early],
+            "early_over_minor_extension_pct": float(rec["minor_extension_pct"][k4] - rec["minor_extension_pct"][kp]),
+            "spin_at_end_times_d_over_rate": float(rec["spin"][ke] * ap.diameter / rate)}
+    if p.packing == "cph" and math.isfinite(th["r"]) and peaked:  # the one theory point: no normal, no flow
+        th["difference"] = pt["r"] / th["r"] - 1.0
+        th_st = theory_at_ray(p.packing, mu, math.radians(pt["steady_omega_deg"]))
+        th["steady_difference"] = pt["steady_r"] / th_st["r"] - 1.0
+    if p.packing == "cph":
+        th.setdefault("difference", math.nan)
+        th.setdefault("steady_difference", math.nan)
+        for k in ("angle_to_normal_deg", "angle_to_theory_flow_deg", "steady_angle_to_normal_deg",
+                  "early_angle_to_normal_deg", "to_cone_axis_deg", "to_cone_normal_deg",
+                  "axis_view_angle_to_normal_deg"):
+            flow[k] = float("nan")
+    elif math.isfinite(th["r"]) and peaked:
         from balldem.theory.orthorhombic import axis_view_coordinates
 
         th["difference"] = pt["r"] / th["r"] - 1.0
@@ -530,6 +617,7 @@ def _probe(p):
         th["steady_difference"] = pt["steady_r"] / th_st["r"] - 1.0 if math.isfinite(th_st["r"]) else math.nan
         flow["angle_to_normal_deg"] = flow_to_normal(th, fx, fy)
         flow["angle_to_theory_flow_deg"] = signed_angle(th["flow_theory"], (fx, fy))
+        flow["early_angle_to_normal_deg"] = flow_to_normal(th, float(e_early @ U_X), float(e_early @ U_Y))
         flow["steady_angle_to_normal_deg"] = (flow_to_normal(th_st, float(e_st @ U_X), float(e_st @ U_Y))
                                               if "normal" in th_st else math.nan)
         # fig 4.10: the 3-D increment against the cone's axis and its normal
@@ -542,6 +630,7 @@ def _probe(p):
     else:
         th["difference"] = th["steady_difference"] = float("nan")
         for k in ("angle_to_normal_deg", "angle_to_theory_flow_deg", "steady_angle_to_normal_deg",
+                  "early_angle_to_normal_deg",
                   "to_cone_axis_deg", "to_cone_normal_deg", "axis_view_angle_to_normal_deg"):
             flow[k] = float("nan")
     return ProbeResult(parameters=asdict(p), record=rec, point=pt, theory=th, flow=flow, peaked=peaked,
@@ -550,10 +639,13 @@ def _probe(p):
 
 def default_angles(packing, quick=False):
     """The probe directions (degrees): the sector the array's symmetry needs, 0–60° for
-    the cubic bcc, 0–180° for the tetragonal fcc (in this orientation) and bct; for fcc
+    the cubic bcc, 0–180° for the tetragonal fcc (in this orientation) and bct, the whole
+    circle for cph (hexad axis along z: no symmetry of the layer swaps x and y); for fcc
     beyond 120° the ray meets the tension cut-off, one probe (150°) shows it."""
     if packing == "bcc":
         return (0.0, 20.0, 40.0, 60.0) if quick else tuple(np.arange(0.0, 61.0, 10.0))
+    if packing == "cph":  # no mirror swaps x and y in the hexagonal layer: the whole circle
+        return (0.0, 90.0, 270.0) if quick else tuple(np.arange(0.0, 331.0, 30.0))
     if packing == "fcc":
         # beyond 120° the ray meets the tension cut-off (σz → 0 before any failure): one probe shows it
         return (0.0, 15.0, 30.0, 60.0, 90.0) if quick else tuple(np.arange(0.0, 111.0, 10.0)) + (150.0,)

@@ -47,14 +47,14 @@ D23 = 2.0 / 3.0
 #: its locus is the point r = 0 and the frictionless array does not hold its shape in consolidation)
 LOCI = [("fcc", None, 0.3), ("bcc", None, 0.3), ("bct", 1.5, 0.3), ("bct", 1.2, 0.3), ("bct", 0.8, 0.3),
         ("bct", D23, 0.3), ("fcc", None, 0.0), ("fcc", None, 0.1), ("fcc", None, 0.5), ("bcc", None, 0.1),
-        ("bcc", None, 0.5)]
+        ("bcc", None, 0.5), ("cph", None, 0.3)]
 #: extra directions beyond default_angles: bcc in axial extension (fig 4.10; by the cubic symmetry the
 #: same state as ω = 60°)
 EXTRA_ANGLES = {("bcc", None, 0.3): (180.0,)}
 QUICK_LOCI = {("fcc", None, 0.3): (0.0, 30.0, 60.0, 90.0), ("bcc", None, 0.3): (0.0, 30.0, 60.0),
               ("bcc", None, 0.1): (30.0,), ("bcc", None, 0.5): (30.0,), ("fcc", None, 0.5): (0.0, 60.0),
               ("fcc", None, 0.0): (60.0,), ("bct", D23, 0.3): (90.0, 180.0), ("bct", 0.8, 0.3): (0.0,),
-              ("bct", 1.2, 0.3): (100.0,)}
+              ("bct", 1.2, 0.3): (100.0,), ("cph", None, 0.3): (0.0, 90.0, 270.0)}
 #: the figures of ch. 4 and the probed loci (packing, dprime, μ) each is compared with
 FIGURES = {
     "4.4": [("fcc", None, 0.3), ("bcc", None, 0.3), ("bct", D23, 0.3)],
@@ -63,17 +63,20 @@ FIGURES = {
             ("bct", D23, 0.3)],
     "4.9": [("fcc", None, 0.3)],
     "4.10": [("fcc", None, 0.3), ("bcc", None, 0.3), ("bct", D23, 0.3)],
+    # not a figure of the thesis: the close-packed hexagonal array, no locus in ch. 4 (only Dantu's 3.30 on ω = 0)
+    "cph": [("cph", None, 0.3)],
 }
 
 
 def _probe_rate_check(packing, dprime, mu, a, quick):
-    """Which probes also run at half the rate: ω = 30° of every locus in the full series,
-    the D′ = 2/3 segment point (ω = 90°) and the fcc's μ = 0.5 overshoot (ω = 60°);
-    in --quick the bcc's ω = 30° and D′ = 2/3 at ω = 90°."""
+    """Which probes also run at half the rate: in the full series ω = 30° of the fcc and bcc
+    loci, ω = 40° of the bct loci, the D′ = 2/3 segment point ω = 100° and the fcc's μ = 0.5
+    overshoot (ω = 60°); in --quick the bcc's ω = 30° and D′ = 2/3 at ω = 90°."""
     d23 = dprime is not None and abs(dprime - D23) < 1e-9
     if quick:
         return (packing == "bcc" and a == 30.0) or (d23 and a == 90.0)
-    return a == 30.0 or (d23 and a == 90.0) or (packing == "fcc" and mu == 0.5 and a == 60.0)
+    return (a == 30.0 and packing != "cph" or (packing == "bct" and a == 40.0) or (d23 and a == 100.0)
+            or (packing == "fcc" and mu == 0.5 and a == 60.0))
 SOFTENING_DPRIMES = (0.7, 0.8, 1.0, 1.2, 1.5, 1.8, 2.0)
 QUICK_SOFTENING = (0.8, 1.0, 1.5, 2.0)
 #: μ of the finite triaxial sample (Rowe 1962; experiments.sphere_triaxial), spins held and free

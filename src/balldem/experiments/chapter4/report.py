@@ -107,13 +107,19 @@ def locus_table(results):
 def _theory_axes(ax, packing, dprime, mu, lim):
     from balldem.experiments.sphere_loci import theory_curve
 
-    from balldem.experiments.sphere_loci import closed_gaps
+    from balldem.experiments.sphere_loci import closed_gaps, cph_theory_at_ray
 
-    x, y, _, kind = theory_curve(packing, mu, dprime, num=721)
+    if packing == "cph":  # no locus in the thesis: Dantu's point only
+        r = cph_theory_at_ray(mu, 0.0)["r"]
+        ax.plot([0], [r], "ks", ms=6, mfc="none", label="Dantu 3.30 (the thesis's only cph point)")
+        x, y, kind = np.zeros(0), np.zeros(0), np.zeros(0, int)
+    else:
+        x, y, _, kind = theory_curve(packing, mu, dprime, num=721)
     yield_part = kind != 2
     gaps = closed_gaps(packing, dprime)
-    ax.plot(np.where(yield_part, x, np.nan), np.where(yield_part, y, np.nan), "k-", lw=1.2,
-            label="theory: 4.25" + ({(1, 2): " + the lateral contacts", (0,): " + the z contacts"}.get(gaps, "")))
+    if packing != "cph":
+        ax.plot(np.where(yield_part, x, np.nan), np.where(yield_part, y, np.nan), "k-", lw=1.2,
+                label="theory: 4.25" + ({(1, 2): " + the lateral contacts", (0,): " + the z contacts"}.get(gaps, "")))
     if packing == "fcc":
         ax.plot(np.where(kind == 2, x, np.nan), np.where(kind == 2, y, np.nan), "k:", lw=1, label="σz = 0 (no failure)")
     if gaps and mu > 0:
@@ -142,8 +148,8 @@ def locus_pictures(results, out):
         tag = packing + ("" if dprime is None else f"_{dprime:g}")
         for kind in ("locus", "flow"):
             fig, ax = plt.subplots(figsize=(6.2, 6.2))
-            closed = packing == "fcc" or (dprime is not None and abs(dprime - 2 / 3) < 1e-9)
-            lim = 0.95 if closed else 0.55
+            closed = packing in ("fcc", "cph") or (dprime is not None and abs(dprime - 2 / 3) < 1e-9)
+            lim = 1.1 if packing == "cph" else 0.95 if closed else 0.55
             _theory_axes(ax, packing, dprime, mu, lim)
             for r in rs:
                 pt, th, fl = r["point"], r["theory"], r["flow"]
@@ -151,15 +157,16 @@ def locus_pictures(results, out):
                 if kind == "locus":
                     ax.plot(r["path"]["X"], r["path"]["Y"], "-", color="tab:blue", lw=0.5, alpha=0.5)
                     ax.plot([X], [Y], "o" if r["peaked"] else "x", color="tab:red", ms=5)
-                elif r["peaked"] and "normal" in th:
+                elif r["peaked"]:
                     L = 0.12
                     d = np.array([num(fl["dX"]), num(fl["dY"])])
                     d = d / (np.linalg.norm(d) or 1.0)
-                    nx, ny = (num(v) for v in th["normal"])
                     ax.annotate("", xy=(X + L * d[0], Y + L * d[1]), xytext=(X, Y),
                                 arrowprops=dict(arrowstyle="->", color="tab:red", lw=1.4))
-                    ax.annotate("", xy=(X + L * nx, Y + L * ny), xytext=(X, Y),
-                                arrowprops=dict(arrowstyle="->", color="0.4", lw=0.8, ls="--"))
+                    if "normal" in th:
+                        nx, ny = (num(v) for v in th["normal"])
+                        ax.annotate("", xy=(X + L * nx, Y + L * ny), xytext=(X, Y),
+                                    arrowprops=dict(arrowstyle="->", color="0.4", lw=0.8, ls="--"))
             if kind == "locus":
                 ax.plot([], [], "o", color="tab:red", label="DEM: peak of the probe")
                 ax.plot([], [], "-", color="tab:blue", lw=0.5, label="DEM stress paths")
@@ -192,6 +199,8 @@ def _figure_groups(results, keys):
 
 
 def _dp(packing, dprime):
+    if packing == "cph":
+        return "—"
     d = {"fcc": 2.0, "bcc": 1.0}.get(packing, dprime)
     return "2/3" if abs(d - 2 / 3) < 1e-9 else f"{d:g}"
 
@@ -201,8 +210,8 @@ def figure_table(results, keys):
     0.05 % past the peak, the flow's angle to the normal beside the theory's own."""
     rows = ["<table><tr><th>packing</th><th>D′</th><th>μ</th><th>ω asked (°)</th><th>ω measured</th>"
             "<th>DEM r</th><th>theory r</th><th>DEM − theory</th><th>0.05 % past the peak − theory</th>"
-            "<th>part of the locus</th><th>DEM flow − normal (°)</th><th>theory flow − normal (°)</th>"
-            "<th>flow 0.05 % past − normal (°)</th><th>half rate: r, flow angle</th><th>spin ωD/ε̇ at the peak</th>"
+            "<th>part of the locus</th><th>DEM flow − normal (°): over 0.02 % (over 0.005 %)</th>"
+            "<th>theory flow − normal (°)</th><th>spin ωD/ε̇ 0.02 % past</th><th>flow 0.05 % past − normal (°)</th><th>half rate: r, flow angle</th><th>spin ωD/ε̇ at the peak</th>"
             "<th>spin, sliding 0.05 % past</th></tr>"]
     for (packing, dprime, mu), rs in _figure_groups(results, keys):
         for r in rs:
@@ -213,8 +222,9 @@ def figure_table(results, keys):
                         f"<td>{r['task']['omega_deg']:g}</td><td>{_f(pt['omega_deg'], '.2f')}</td>"
                         f"<td>{_f(pt['r'], '.5f')}{end}</td><td>{_f(th['r'], '.5f')}</td><td>{_pct(th['difference'])}</td>"
                         f"<td>{_pct(th.get('steady_difference'))}</td><td>{html.escape(th.get('part', ''))}</td>"
-                        f"<td>{_f(fl['angle_to_normal_deg'], '+.2f')}</td>"
+                        f"<td>{_f(fl['angle_to_normal_deg'], '+.2f')} ({_f(fl.get('early_angle_to_normal_deg'), '+.2f')})</td>"
                         f"<td>{_f(th.get('flow_theory_angle_deg'), '+.2f')}</td>"
+                        f"<td>{_f(fl.get('spin_at_end_times_d_over_rate'), '.2g')}</td>"
                         f"<td>{_f(fl.get('steady_angle_to_normal_deg'), '+.2f')}</td><td>{half}</td>"
                         f"<td>{_f(pt['spin_times_d_over_rate'], '.2g')}</td>"
                         f"<td>{_f(pt.get('steady_spin_times_d_over_rate'), '.2g')}, "
@@ -227,16 +237,19 @@ def figure_summary(results, keys):
     """One line per locus: the largest abs(DEM − theory) over its peaked probes, and the
     largest abs(flow − normal) on the 4.25 ellipse and on the segments."""
     rows = ["<table><tr><th>packing</th><th>D′</th><th>μ</th><th>probes (peaked)</th><th>max abs(DEM − theory)</th>"
-            "<th>max abs(flow − normal) on the 4.25 ellipse (°)</th><th>on the segments: DEM (theory) (°)</th></tr>"]
+            "<th>max abs(flow − normal) on the 4.25 ellipse (°): over 0.02 % (over 0.005 %)</th><th>on the segments: DEM (theory) (°)</th></tr>"]
     for (packing, dprime, mu), rs in _figure_groups(results, keys):
         ok = [r for r in rs if r["peaked"] and math.isfinite(num(r["theory"]["difference"]))]
         dmax = max((abs(num(r["theory"]["difference"])) for r in ok), default=math.nan)
         ell = [abs(num(r["flow"]["angle_to_normal_deg"])) for r in ok if r["theory"]["part"] == "4.25 ellipse"]
+        early = [abs(num(r["flow"].get("early_angle_to_normal_deg"))) for r in ok
+                 if r["theory"]["part"] == "4.25 ellipse"]
         seg = [r for r in ok if "segment" in r["theory"]["part"]]
         segtxt = ", ".join(f"{num(r['flow']['angle_to_normal_deg']):+.1f} ({num(r['theory']['flow_theory_angle_deg']):+.1f})"
                            for r in seg) or "—"
         rows.append(f"<tr><td>{packing}</td><td>{_dp(packing, dprime)}</td><td>{mu:g}</td><td>{len(rs)} ({len(ok)})</td>"
-                    f"<td>{_pct(dmax)}</td><td>{_f(max(ell, default=math.nan), '.2f')}</td><td>{segtxt}</td></tr>")
+                    f"<td>{_pct(dmax)}</td><td>{_f(max(ell, default=math.nan), '.2f')} "
+                    f"({_f(max(early, default=math.nan), '.2f')})</td><td>{segtxt}</td></tr>")
     rows.append("</table>")
     return "\n".join(rows)
 
@@ -257,9 +270,17 @@ def figure_picture(results, keys, out, name, title):
     fig, ax = plt.subplots(figsize=(7, 7))
     for k, ((packing, dprime, mu), rs) in enumerate(groups):
         col = f"C{k % 10}"
-        x, y, _, kind = theory_curve(packing, mu, dprime, num=721)
-        ax.plot(np.where(kind != 2, x, np.nan), np.where(kind != 2, y, np.nan), "-", color=col, lw=1.2,
-                label=f"{packing} D′ = {_dp(packing, dprime)}, μ = {mu:g}")
+        if packing == "cph":  # no locus in the thesis: the DEM points joined, Dantu's point
+            from balldem.experiments.sphere_loci import cph_theory_at_ray
+
+            ax.plot([], [], "o", color=col, ms=4, label=f"cph, μ = {mu:g}: DEM points (no theory locus)")
+            for r in rs:
+                ax.plot(r["path"]["X"], r["path"]["Y"], "-", color=col, lw=0.4, alpha=0.4)
+            ax.plot([0], [cph_theory_at_ray(mu, 0.0)["r"]], "ks", ms=7, mfc="none", label="Dantu 3.30")
+        else:
+            x, y, _, kind = theory_curve(packing, mu, dprime, num=721)
+            ax.plot(np.where(kind != 2, x, np.nan), np.where(kind != 2, y, np.nan), "-", color=col, lw=1.2,
+                    label=f"{packing} D′ = {_dp(packing, dprime)}, μ = {mu:g}")
         if closed_gaps(packing, dprime) and mu > 0:
             rx, ry, _, _ = theory_curve(packing, mu, dprime, num=721, completed=False)
             ax.plot(rx, ry, "--", color=col, lw=0.7, alpha=0.6)
@@ -270,7 +291,8 @@ def figure_picture(results, keys, out, name, title):
         ax.text(0.74 * vx, 0.74 * vy, lab, color="0.5", ha="center", va="center")
     ax.plot([0], [0], "k+")
     ax.plot([], [], "ko", ms=4, label="DEM: peak of a probe (x: no failure)")
-    ax.plot([], [], "k--", lw=0.7, label="raw 4.25 ellipse (closed gaps)")
+    if any(closed_gaps(p, d) for (p, d, _), _ in groups if p != "cph"):
+        ax.plot([], [], "k--", lw=0.7, label="raw 4.25 ellipse (closed gaps)")
     ax.set_aspect("equal")
     ax.set_xlim(-1.0, 1.0)
     ax.set_ylim(-0.8, 1.1)
@@ -409,6 +431,14 @@ def figures_part(results, out):
         else:
             parts.append(figure_picture(results, keys, out, f"fig{key.replace('.', '_')}.png",
                                         titles[key] + ": theory and DEM"))
+    keys = FIGURES.get("cph", [])
+    if _figure_groups(results, keys):
+        parts += ["<h3>The close-packed hexagonal array (not in the thesis's chapter 4)</h3>",
+                  "<p>Chapter 4 gives no deviatoric locus for cph, nor does balldem.theory: the DEM locus is "
+                  "shown without a theory curve, against the one point the thesis gives, Dantu's axisymmetric "
+                  "compression along the hexad axis (3.30) on ω = 0. The hexad axis is z, x a row of the layer.</p>",
+                  figure_table(results, keys),
+                  figure_picture(results, keys, out, "cph_locus.png", "cph (hexad axis z), μ = 0.3: DEM locus")]
     parts += ["<h3>Fig 4.9: the D′ = 2 locus viewed along the cone axis, with the strain increments</h3>",
               figure_4_9_part(results, FIGURES["4.9"], out),
               "<h3>Fig 4.10: the yield cones and the strain increments in 3-D</h3>",
