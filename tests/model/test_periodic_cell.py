@@ -186,3 +186,62 @@ def test_bad_input_is_refused_by_name():
     small.create_discs(np.array([1.0, 3.0]), np.array([1.0, 3.0]), 1)
     with pytest.raises(InputError, match="too small"):
         small.cycle(1)
+
+
+def test_stress_sums_by_the_discs_equal_the_pair_sums():
+    """Σ_c d ⊗ f = Σ_i x_i ⊗ F_i + Σ_c (h·k) ⊗ f (the forces on i and j opposite): the
+    contact pass's two ways of summing the cell's stress (pair by pair, bit 1, and by the
+    discs plus the image pairs, bit 4, used without contact dashpots) agree, on a sheared
+    cell with pairs across every side."""
+    from balldem.kernels.cell2d import NSUMS, S_XX, S_YY, cell_pairs_range, image_rows, total_velocities
+
+    m = random_assembly(friction=0.3)
+    m.set_cell_control(stress={"xx": 200.0, "yy": 200.0}, strain_rate={"xy": 2e-5 / m.timestep})
+    m.cycle(3000)
+    d, c = m.state.discs, m.state.contacts
+    D = d.D.copy()
+    n = d.n
+    T = m._stepper._tables
+    grad = np.array([[1e-4, 3e-5], [3e-5, -2e-4]])  # a velocity gradient of the cell
+    h = m.cell_matrix
+    total_velocities(n, D, grad)
+    rows = image_rows(n, c.start, c.image)
+    assert 0 < rows.sum() < n
+    assert abs(h[0, 1]) > 0.01 * h[1, 1]  # the cell is slanted
+    out = {}
+    for bits in (1, 4):
+        F = np.zeros((3, D.shape[1]))
+        csum = np.zeros(NSUMS)
+        cell_pairs_range(0, n, D, d.type_index, c.start, c.pj, c.image, rows, c.pfs.copy(), c.pfn.copy(), T.kn, T.ks,
+                         T.mu, T.cohesion, m.timestep, 0.0, F, np.zeros(L.NENERGY), False, 0.5, np.zeros(1, np.int64),
+                         h, grad, csum, bits)
+        out[bits] = (F, csum)
+    F4, s4 = out[4]
+    x, y = D[0, :n], D[1, :n]
+    by_discs = s4[S_XX:S_YY + 1] + np.array([x @ F4[0, :n], x @ F4[1, :n], y @ F4[0, :n], y @ F4[1, :n]])
+    np.testing.assert_array_equal(out[1][0], F4)  # the forces do not depend on what is summed
+    np.testing.assert_allclose(by_discs, out[1][1][S_XX:S_YY + 1], rtol=1e-9, atol=1e-9 * np.abs(by_discs).max())
+
+
+def test_a_checkpoint_without_the_total_velocity_rows_continues_exactly(tmp_path):
+    """Files written before the rows VX_TOTAL, VY_TOTAL (17 rows of disc data) still load, and
+    continue as if never stopped: the rows are derived, refilled at every cycle call."""
+    def start():
+        m = random_assembly()
+        m.set_cell_control(stress={"xx": 100.0, "yy": 100.0}, strain_rate={"xy": 1e-5 / m.timestep})
+        return m
+
+    whole = start()
+    whole.cycle(3000)
+    half = start()
+    half.cycle(1500)
+    half.save(tmp_path / "new.npz")
+    with np.load(tmp_path / "new.npz") as f:
+        payload = {k: f[k] for k in f.files}
+    assert payload["a_discs_D"].shape[0] == L.NFIELDS
+    payload["a_discs_D"] = payload["a_discs_D"][:L.NFIELDS_V1]
+    np.savez(tmp_path / "old.npz", **payload)
+    resumed = balldem.Model.load(tmp_path / "old.npz")
+    resumed.cycle(1500)
+    np.testing.assert_array_equal(resumed.state.discs.D[:, :resumed.n], whole.state.discs.D[:, :whole.n])
+    np.testing.assert_array_equal(resumed.cell_matrix, whole.cell_matrix)

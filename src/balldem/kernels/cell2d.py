@@ -9,7 +9,10 @@ PeriTriaxController; also Thornton 2000's periodic cell):
 * disc velocities are **fluctuations** u about the mean field L·x: a disc moves by
   x ← x + (u + L·x)Δt, so every contact sees the relative velocity
   Δu + L·d (d the branch vector, image included), and the damping acts on the
-  fluctuation only (it does not resist the cell's deformation);
+  fluctuation only (it does not resist the cell's deformation).  The contact pass
+  reads the total velocities w = u + L·x, which the motion keeps beside u: then
+  Δu + L·d = w_j − w_i + L·h·k, and only the pairs across a side (k ≠ 0) have a
+  mean-field term (YADE's form: there the bodies' velocities are total ones);
 * a pair is listed with the **image** k ∈ {−1, 0, 1}² of its second disc, so that
   its branch vector is d = x_j + h·k − x_i: the minimum image, found on a grid in
   fractional coordinates (any shape of cell, sheared or not);
@@ -25,7 +28,8 @@ import numpy as np
 from numba import njit
 
 from balldem.kernels.contact2d import pair_contact
-from balldem.kernels.layout import E_CONTACT_DAMPING, E_FRICTION, RADIUS, SPIN, VX, VY, X, X_REF, Y, Y_REF
+from balldem.kernels.layout import (E_CONTACT_DAMPING, E_FRICTION, RADIUS, SPIN, VX, VX_TOTAL, VY, VY_TOTAL, X, X_REF, Y,
+                                    Y_REF)
 from balldem.kernels.neighbours2d import bin_order, carry_pair_values
 
 #: the component modes of the mixed control
@@ -67,6 +71,26 @@ def wrap_into_cell(n, D, h):
         if f1 != 0.0 or f2 != 0.0:
             D[X, i] = x - h[0, 0] * f1 - h[0, 1] * f2
             D[Y, i] = y - h[1, 0] * f1 - h[1, 1] * f2
+
+
+@njit(cache=True, inline="always", fastmath={"nsz", "contract"})
+def total_velocity(ux, uy, x, y, l00, l01, l10, l11):
+    """The total velocity w = u + L·x of a disc at x with fluctuation u: what the
+    contact pass reads (the one expression, in the motion and in
+    :func:`total_velocities`, so that a call's start refills the rows bit for bit)."""
+    return ux + (l00 * x + l01 * y), uy + (l10 * x + l11 * y)
+
+
+@njit(cache=True, fastmath={"nsz", "contract"})
+def total_velocities(n, D, L):
+    """Fills the rows ``VX_TOTAL``, ``VY_TOTAL`` with w = u + L·x, at the start of a
+    cycle call (the positions, velocities or the cell may have been set since)."""
+    l00 = L[0, 0]
+    l01 = L[0, 1]
+    l10 = L[1, 0]
+    l11 = L[1, 1]
+    for i in range(n):
+        D[VX_TOTAL, i], D[VY_TOTAL, i] = total_velocity(D[VX, i], D[VY, i], D[X, i], D[Y, i], l00, l01, l10, l11)
 
 
 @njit(cache=True)
@@ -209,7 +233,7 @@ def advance_cell(cell, dt, f):
 
 
 @njit(cache=True)
-def cell_control(cell, nt, dt, sample, new_stiffness, area):
+def cell_control(cell, nt, dt, sample, new_stiffness, area, track_energy):
     """The mixed controller (after the motion): returns the work the cell did on the
     discs in this step and, on its control steps (``sample``: every
     :data:`CONTROL_EVERY` steps, counted from the model's first step), reads the
@@ -258,9 +282,15 @@ def cell_control(cell, nt, dt, sample, new_stiffness, area):
         for q in range(NSUMS):
             acc[q] += sums[t, q]
             sums[t, q] = 0.0
-    work = -acc[S_WORK] * dt
+    # the cell's work on the discs: exact with energy tracking (the power summed every step), else the
+    # energy guard's estimate −M Δt L : Σ d ⊗ f from the control steps' stress (its margin is ample)
+    L = cell.vel
+    work = -acc[S_WORK] * dt if track_energy else 0.0
     if not sample:
         return work
+    if not track_energy:
+        work = -CONTROL_EVERY * dt * (L[0, 0] * acc[S_XX] + L[0, 1] * acc[S_YX] + L[1, 0] * acc[S_XY]
+                                      + L[1, 1] * acc[S_YY])
     sxx = acc[S_XX] / area
     syy = acc[S_YY] / area
     sxy = 0.5 * (acc[S_XY] + acc[S_YX]) / area
@@ -342,17 +372,44 @@ def affine_since_build(cell, f):
     return np.sqrt(f00 * f00 + f01 * f01 + f10 * f10 + f11 * f11) * cell.reach
 
 
+@njit(cache=True)
+def image_rows(n, start, image):
+    """1 for each disc whose row of the half list holds a pair across a side (k ≠ 0), else
+    0: the contact pass runs the other rows (all but about one in a hundred at 10⁵ discs)
+    through the plain loop of a box."""
+    rows = np.zeros(n, np.int8)
+    for i in range(n):
+        for k in range(start[i], start[i + 1]):
+            if image[0, k] != 0 or image[1, k] != 0:
+                rows[i] = 1
+                break
+    return rows
+
+
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
-def cell_pairs_range(i0, i1, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, COH, dt, beta, out, energy,
+def cell_pairs_range(i0, i1, D, dtype, start, pj, image, rows, pfs, pfn, KN, KS, MU, COH, dt, beta, out, energy,
                      track_energy, overlap_limit, bad, h, L, csum, sums):
     """:func:`balldem.kernels.contact2d.disc_pairs_range` in the periodic cell: the
-    branch vector reaches the image of j, d = x_j + h·k − x_i; the relative velocity
-    gains the mean field L·d (velocities are fluctuations).  ``csum`` receives the
-    mean field's power Σ f·(L·d) on the whole forces every step; with bit 1 of ``sums``
-    (the controller's steps) the Love–Weber sums Σ d ⊗ f of the elastic forces on the
-    second discs, with bit 2 (the stiffness schedule) the affine stiffness sums
-    k_n a_n² + k_s a_t² per component (a_n = n·E_c·d, a_t = t·E_c·d, ½ for xy); see
-    :func:`cell_control`."""
+    branch vector reaches the image of j, d = x_j + h·k − x_i, and the relative velocity
+    is that of the total velocities, w_j − w_i + L·h·k, with w = u + L·x the rows
+    ``VX_TOTAL``, ``VY_TOTAL`` (the motion writes them, :func:`total_velocities` at a
+    call's start): equal to Δu + L·d (the fluctuations u and the mean field), but a pair
+    inside the cell (k = 0) has no mean-field term, and a row of the half list with no
+    pair across a side (``rows[i]`` = 0, :func:`image_rows`) runs the plain loop of a box.
+
+    What it sums into ``csum`` for the cell (the rest of each sum is the motion's,
+    :func:`balldem.kernels.cycle2d._motion_range`; the forces on i and j being opposite,
+    Σ_c d ⊗ f = Σ_i x_i ⊗ F_i + Σ_c (h·k) ⊗ f, F_i the contact force on disc i):
+
+    * every step, the image pairs' share of the mean field's power Σ f·(L·d), Σ f·(L·h·k);
+    * with bit 1 of ``sums`` (the controller's steps, contact dashpots on): the Love–Weber
+      sums Σ d ⊗ f of the elastic forces on the second discs, pair by pair (as the
+      measurements; the dashpots would make the control noisy);
+    * with bit 4 (the controller's steps, no contact dashpots, β = 0: the whole force is
+      the elastic one): the image pairs' share Σ (h·k) ⊗ f of the same sums;
+    * with bit 2 (the stiffness schedule): the affine stiffness sums
+      k_n a_n² + k_s a_t² per component (a_n = n·E_c·d, a_t = t·E_c·d, ½ for xy); see
+      :func:`cell_control`."""
     e_fric = 0.0
     e_damp = 0.0
     sxx = 0.0
@@ -363,6 +420,18 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, C
     kyy = 0.0
     kxy = 0.0
     pw = 0.0
+    pair_stress = sums & 1
+    disc_stress = sums & 4
+    stiffness = sums & 2
+    # read once: the compiler can't tell the force buffer from h and L, and would reload them after each store
+    h00 = h[0, 0]
+    h01 = h[0, 1]
+    h10 = h[1, 0]
+    h11 = h[1, 1]
+    l00 = L[0, 0]
+    l01 = L[0, 1]
+    l10 = L[1, 0]
+    l11 = L[1, 1]
     for i in range(i0, i1):
         k0 = start[i]
         k1 = start[i + 1]
@@ -371,62 +440,106 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, C
         xi = D[X, i]
         yi = D[Y, i]
         ri = D[RADIUS, i]
-        vxi = D[VX, i]
-        vyi = D[VY, i]
+        vxi = D[VX_TOTAL, i]
+        vyi = D[VY_TOTAL, i]
         wi = D[SPIN, i]
         ti = dtype[i]
         fxi = 0.0
         fyi = 0.0
         mi = 0.0
-        for k in range(k0, k1):
-            j = pj[k]
-            dx = D[X, j] - xi
-            dy = D[Y, j] - yi
-            kx = image[0, k]
-            ky = image[1, k]
-            if kx != 0 or ky != 0:  # (the pairs inside the cell, most of them, skip the shift)
-                dx += h[0, 0] * kx + h[0, 1] * ky
-                dy += h[1, 0] * kx + h[1, 1] * ky
-            rj = D[RADIUS, j]
-            rs = ri + rj
-            d2 = dx * dx + dy * dy
-            if d2 >= rs * rs:
-                pfs[k] = 0.0
-                pfn[k] = 0.0
-                continue
-            ax = L[0, 0] * dx + L[0, 1] * dy  # the mean field's relative velocity L·d
-            ay = L[1, 0] * dx + L[1, 1] * dy
-            dvx = D[VX, j] - vxi + ax
-            dvy = D[VY, j] - vyi + ay
-            nx, ny, u, kn, ks, fn, fs, fx, fy, fst, ai, aj, de_fric, de_damp = pair_contact(
-                k, j, d2, dx, dy, rs, ri, rj, wi, ti, dvx, dvy, D, dtype, pfs, pfn, KN, KS, MU, COH, dt, beta,
-                track_energy)
-            e_fric += de_fric
-            e_damp += de_damp
-            if u > overlap_limit * min(ri, rj):
-                bad[0] = k + 1
-            out[0, j] += fx
-            out[1, j] += fy
-            out[2, j] -= aj * fst
-            fxi -= fx
-            fyi -= fy
-            mi -= ai * fst
-            # the Love–Weber sums d ⊗ f of the elastic force on j (as the measurements; the
-            # dashpots would make the control noisy), and the mean field's power on the whole force
-            pw += fx * ax + fy * ay
-            if sums & 1:
-                ex = fn * nx - fs * ny
-                ey = fn * ny + fs * nx
-                sxx += dx * ex
-                sxy += dx * ey
-                syx += dy * ex
-                syy += dy * ey
-            if sums & 2:
-                kxx += (kn * nx * nx + ks * ny * ny) * dx * dx
-                kyy += (kn * ny * ny + ks * nx * nx) * dy * dy
-                an = nx * dy + ny * dx
-                at = -ny * dy + nx * dx
-                kxy += 0.5 * (kn * an * an + ks * at * at)
+        if rows[i] == 0:
+            # the row inside the cell: the box's loop (with the cell's sums on their steps)
+            for k in range(k0, k1):
+                j = pj[k]
+                if j < 0:  # (never: it tells the compiler that j indexes from the front)
+                    continue
+                dx = D[X, j] - xi
+                dy = D[Y, j] - yi
+                rj = D[RADIUS, j]
+                rs = ri + rj
+                d2 = dx * dx + dy * dy
+                if d2 >= rs * rs:
+                    pfs[k] = 0.0
+                    pfn[k] = 0.0
+                    continue
+                nx, ny, u, kn, ks, fn, fs, fx, fy, fst, ai, aj, de_fric, de_damp = pair_contact(
+                    k, j, d2, dx, dy, rs, ri, rj, wi, ti, D[VX_TOTAL, j] - vxi, D[VY_TOTAL, j] - vyi, D, dtype,
+                    pfs, pfn, KN, KS, MU, COH, dt, beta, track_energy)
+                e_fric += de_fric
+                e_damp += de_damp
+                if u > overlap_limit * min(ri, rj):
+                    bad[0] = k + 1
+                out[0, j] += fx
+                out[1, j] += fy
+                out[2, j] -= aj * fst
+                fxi -= fx
+                fyi -= fy
+                mi -= ai * fst
+                if pair_stress:
+                    ex = fn * nx - fs * ny
+                    ey = fn * ny + fs * nx
+                    sxx += dx * ex
+                    sxy += dx * ey
+                    syx += dy * ex
+                    syy += dy * ey
+                if stiffness:
+                    kxx += (kn * nx * nx + ks * ny * ny) * dx * dx
+                    kyy += (kn * ny * ny + ks * nx * nx) * dy * dy
+                    an = nx * dy + ny * dx
+                    at = -ny * dy + nx * dx
+                    kxy += 0.5 * (kn * an * an + ks * at * at)
+        else:
+            for k in range(k0, k1):
+                j = pj[k]
+                if j < 0:
+                    continue
+                dx = D[X, j] - xi
+                dy = D[Y, j] - yi
+                sx = h00 * image[0, k] + h01 * image[1, k]  # the image's shift h·k and velocity L·h·k
+                sy = h10 * image[0, k] + h11 * image[1, k]
+                dx += sx
+                dy += sy
+                ax = l00 * sx + l01 * sy
+                ay = l10 * sx + l11 * sy
+                rj = D[RADIUS, j]
+                rs = ri + rj
+                d2 = dx * dx + dy * dy
+                if d2 >= rs * rs:
+                    pfs[k] = 0.0
+                    pfn[k] = 0.0
+                    continue
+                nx, ny, u, kn, ks, fn, fs, fx, fy, fst, ai, aj, de_fric, de_damp = pair_contact(
+                    k, j, d2, dx, dy, rs, ri, rj, wi, ti, D[VX_TOTAL, j] - vxi + ax, D[VY_TOTAL, j] - vyi + ay, D,
+                    dtype, pfs, pfn, KN, KS, MU, COH, dt, beta, track_energy)
+                e_fric += de_fric
+                e_damp += de_damp
+                if u > overlap_limit * min(ri, rj):
+                    bad[0] = k + 1
+                out[0, j] += fx
+                out[1, j] += fy
+                out[2, j] -= aj * fst
+                fxi -= fx
+                fyi -= fy
+                mi -= ai * fst
+                pw += fx * ax + fy * ay
+                if pair_stress:
+                    ex = fn * nx - fs * ny
+                    ey = fn * ny + fs * nx
+                    sxx += dx * ex
+                    sxy += dx * ey
+                    syx += dy * ex
+                    syy += dy * ey
+                elif disc_stress:
+                    sxx += sx * fx
+                    sxy += sx * fy
+                    syx += sy * fx
+                    syy += sy * fy
+                if stiffness:
+                    kxx += (kn * nx * nx + ks * ny * ny) * dx * dx
+                    kyy += (kn * ny * ny + ks * nx * nx) * dy * dy
+                    an = nx * dy + ny * dx
+                    at = -ny * dy + nx * dx
+                    kxy += 0.5 * (kn * an * an + ks * at * at)
         out[0, i] += fxi
         out[1, i] += fyi
         out[2, i] += mi

@@ -42,6 +42,7 @@ from numba import njit, prange
 from balldem.kernels.boundary2d import boundary_forces
 from balldem.kernels.cell2d import (
     C_KXX, C_KYY, CONTROL_EVERY, STIFFNESS_EVERY, STRESS, advance_cell, affine_since_build, cell_control, cell_pairs_range,
+    S_WORK, S_XX, S_XY, S_YX, S_YY, image_rows, total_velocities, total_velocity,
 )
 from balldem.kernels.contact2d import disc_pairs_range, disc_walls, rolling_pairs_range, rolling_walls
 from balldem.kernels.history2d import history_row
@@ -72,7 +73,9 @@ from balldem.kernels.layout import (
     SPIN,
     TOO_FAST,
     VX,
+    VX_TOTAL,
     VY,
+    VY_TOTAL,
     W_ANGLE,
     W_ANGLE_REF,
     W_FX,
@@ -96,7 +99,7 @@ from balldem.kernels.layout import (
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy,
-                  energy, track_energy, xmin, xmax, ymin, ymax, periodic, Lc, Fc):
+                  energy, track_energy, xmin, xmax, ymin, ymax, periodic, Lc, Fc, Lp, disc_stress):
     """Central-difference update of discs i0 ≤ i < i1; returns the largest squared
     displacement since the last neighbour build, or −1 − i at a non-finite value of
     disc i (the update stops there), the energy terms, and the first disc whose new
@@ -104,8 +107,27 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
     the update goes on, so the cycle completes).  In a periodic cell (``periodic``)
     the velocities are fluctuations and the discs also follow the cell's mean field,
     x ← x + (u + L·x)Δt, their reference positions with them (so that the rebuild
-    test sees the fluctuations alone; :mod:`balldem.kernels.cell2d`)."""
+    test sees the fluctuations alone; :mod:`balldem.kernels.cell2d`), and the total
+    velocities w = u + L·x of the next contact pass are written beside u.  Returned
+    last, the discs' shares of the cell's sums (:func:`~balldem.kernels.cell2d.cell_pairs_range`
+    sums the image pairs' shares; x_i the positions of this cycle's contact pass, F_i the
+    contact forces): with energy tracking the mean field's power Σ_i F_i·(L_p·x_i)
+    (``Lp`` the L of the contact pass), and with ``disc_stress`` Σ_i x_i ⊗ F_i
+    (xx, xy, yx, yy)."""
     dmax = 0.0
+    power = 0.0
+    sxx = 0.0
+    sxy = 0.0
+    syx = 0.0
+    syy = 0.0
+    l00 = Lc[0, 0]
+    l01 = Lc[0, 1]
+    l10 = Lc[1, 0]
+    l11 = Lc[1, 1]
+    p00 = Lp[0, 0]
+    p01 = Lp[0, 1]
+    p10 = Lp[1, 0]
+    p11 = Lp[1, 1]
     outside = -1
     e_glob = 0.0
     e_app = 0.0
@@ -151,8 +173,16 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
         if periodic:
             xo = D[X, i]
             yo = D[Y, i]
-            x += (Lc[0, 0] * xo + Lc[0, 1] * yo) * dt
-            y += (Lc[1, 0] * xo + Lc[1, 1] * yo) * dt
+            x += (l00 * xo + l01 * yo) * dt
+            y += (l10 * xo + l11 * yo) * dt
+            if track_energy:
+                power += D[FX, i] * (p00 * xo + p01 * yo) + D[FY, i] * (p10 * xo + p11 * yo)
+            if disc_stress:
+                sxx += xo * D[FX, i]
+                sxy += xo * D[FY, i]
+                syx += yo * D[FX, i]
+                syy += yo * D[FY, i]
+            D[VX_TOTAL, i], D[VY_TOTAL, i] = total_velocity(nvx, nvy, x, y, l00, l01, l10, l11)
         D[X, i] = x
         D[Y, i] = y
         D[ROT, i] += nw * dt
@@ -160,7 +190,7 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
         # (±1e300 when the working space is no bound), so an infinite x or y fails it too
         if not (x >= xmin and x <= xmax and y >= ymin and y <= ymax and abs(nw) < 1e300):
             if not (abs(x) + abs(y) + abs(nw) < 1e300):
-                return -1.0 - i, e_glob, e_app, e_grav, outside
+                return -1.0 - i, e_glob, e_app, e_grav, outside, power, sxx, sxy, syx, syy
             if outside < 0:
                 outside = i
         if periodic:
@@ -186,7 +216,7 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
                                            + abs(D[MOMENT, i] * mw)) * dt
             e_app += (D[APPLIED_FX, i] * mx + D[APPLIED_FY, i] * my + D[APPLIED_MOMENT, i] * mw) * dt
             e_grav += m * (gx * mx + gy * my) * dt
-    return dmax, e_glob, e_app, e_grav, outside
+    return dmax, e_glob, e_app, e_grav, outside, power, sxx, sxy, syx, syy
 
 
 @njit(cache=True, parallel=True, boundscheck=False, error_model="numpy")
@@ -240,10 +270,14 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
     bad = np.zeros(nt, np.int64)
     outside = np.zeros(nt, np.int64)
     dmax = np.zeros(nt)
+    cpart = np.zeros((nt, 5))  # the discs' shares of the cell's sums: power, Σ x ⊗ F (the motion's returns)
     eg = np.zeros((nt, 3))
     nb = sides.shape[0]
     vold = np.zeros((nb, 2))
     fcell = np.eye(2)  # the periodic cell's deformation since the last neighbour build, h·h_ref⁻¹
+    lpass = np.zeros((2, 2))  # the cell's L in this cycle's contact pass (the motion's is the next one)
+    if cell.active:
+        total_velocities(n, D, cell.vel)
     cell_area = 1.0
     # what the contact pass sums for the cell on its control steps: the stress (bit 1) when the cell
     # moves or holds a stress, the stiffnesses (bit 2) when it holds one (the gain)
@@ -253,6 +287,11 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
             cell_sums = 3
         elif cell.target[c] != 0.0 and cell_sums == 0:
             cell_sums = 1
+    if cell_sums & 1 and motion.beta == 0.0:
+        # no contact dashpots: the whole forces are the elastic ones, and the stress sums go by the discs,
+        # Σ_i x_i ⊗ F_i in the motion plus the image pairs' Σ (h·k) ⊗ f (bit 4; cell2d.cell_pairs_range)
+        cell_sums = cell_sums - 1 + 4
+    rows = image_rows(n, pairs.start, pairs.image) if cell.active else np.zeros(0, np.int8)
     for cyc in range(ncycles):
         # 1. boundary controllers: the servo walls' velocities from the last cycle's forces ...
         if servo.active:
@@ -280,12 +319,12 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
         step = cell.step0 + cyc
         sample = cell.active and step % CONTROL_EVERY == 0
         new_k = sample and (step % STIFFNESS_EVERY == 0 or (cell.status[C_KXX] == 0.0 and cell.status[C_KYY] == 0.0))
-        flags = (cell_sums if new_k else cell_sums & 1) if sample else 0
+        flags = (cell_sums if new_k else cell_sums & 5) if sample else 0
         # 2. contact forces: disc pairs in parallel chunks, then disc–wall contacts
         for t in prange(nt):
             if cell.active:
                 cell_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.image,
-                                 pairs.fs, pairs.fn, KN, KS, MU, COH, dt, motion.beta, F[t], energy[t], track_energy,
+                                 rows, pairs.fs, pairs.fn, KN, KS, MU, COH, dt, motion.beta, F[t], energy[t], track_energy,
                                  motion.overlap_limit, bad[t:t + 1], cell.h, cell.vel, cell.sums[t], flags)
             else:
                 disc_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.fs,
@@ -303,6 +342,7 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
                           wall_contacts.mr, materials.kr, KS, materials.mur, dt, F[0], energy[0], track_energy)
         # the periodic cell's step (with the L its controller set at the end of the last cycle)
         if cell.active:
+            lpass[:, :] = cell.vel
             cell_area = advance_cell(cell, dt, fcell)
         # 3. motion of the discs
         for t in prange(nt):
@@ -310,15 +350,26 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
             i1 = ((t + 1) * n) // nt
             r = _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, motion.local_damping, motion.gx, motion.gy,
                               energy[t], track_energy, motion.xmin, motion.xmax, motion.ymin, motion.ymax,
-                              cell.active, cell.vel, fcell)
+                              cell.active, cell.vel, fcell, lpass, flags & 4)
             dmax[t] = r[0]
             eg[t, 0] = r[1]
             eg[t, 1] = r[2]
             eg[t, 2] = r[3]
             outside[t] = r[4]
+            cpart[t, 0] = r[5]
+            cpart[t, 1] = r[6]
+            cpart[t, 2] = r[7]
+            cpart[t, 3] = r[8]
+            cpart[t, 4] = r[9]
         # the periodic cell's controller: this cycle's stress, the cell's work, L of the next step
         if cell.active:
-            wcell = cell_control(cell, nt, dt, sample, new_k, cell_area)
+            for t in range(nt):
+                cell.sums[t, S_WORK] += cpart[t, 0]
+                cell.sums[t, S_XX] += cpart[t, 1]
+                cell.sums[t, S_XY] += cpart[t, 2]
+                cell.sums[t, S_YX] += cpart[t, 3]
+                cell.sums[t, S_YY] += cpart[t, 4]
+            wcell = cell_control(cell, nt, dt, sample, new_k, cell_area, track_energy)
             guard[0] += wcell
             if track_energy:
                 energy[0, E_CELL_WORK] += wcell

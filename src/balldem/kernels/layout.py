@@ -10,7 +10,13 @@ to this one; nothing here is imported by code that is dimension-independent.
 """
 
 X, Y, ROT, VX, VY, SPIN, FX, FY, MOMENT, APPLIED_FX, APPLIED_FY, APPLIED_MOMENT, RADIUS, INV_MASS, INV_INERTIA, X_REF, Y_REF = range(17)
-NFIELDS = 17
+# In a periodic cell VX, VY are the fluctuations u about the mean field L·x (the convention the
+# user reads); the cycle keeps the total velocities u + L·x beside them for the contact pass, so
+# that a pair inside the cell needs no mean-field term (kernels.cell2d).  Unused in a box.
+VX_TOTAL, VY_TOTAL = 17, 18
+NFIELDS = 19
+#: the rows of a version-1 state file (before VX_TOTAL, VY_TOTAL: derived, recomputed every cycle call)
+NFIELDS_V1 = 17
 
 # Fixity flags (thesis 7.3.2: horizontally/vertically constrained and spin-constrained
 # discs; here as plain kinematic fixity, velocity held at zero).

@@ -225,7 +225,10 @@ class DiscArrays:
         max_discs = sc.get(meta, "max_discs", "discs")
         if max_discs is not None:
             sc.integer(max_discs, "discs.max_discs", minimum=n)
-        D = sc.array(arrays, "discs_D", np.float64, (L.NFIELDS, n))
+        # a file from before the total-velocity rows has NFIELDS_V1 rows (they are derived: the cycle refills them)
+        given = arrays.get("discs_D") if isinstance(arrays, dict) else None
+        rows = given.shape[0] if isinstance(given, np.ndarray) and given.ndim == 2 else L.NFIELDS
+        D = sc.array(arrays, "discs_D", np.float64, (L.NFIELDS_V1 if rows == L.NFIELDS_V1 else L.NFIELDS, n))
         sc.positive(D[L.RADIUS], "discs_D radius row")
         for row, name in ((L.INV_MASS, "inverse mass"), (L.INV_INERTIA, "inverse moment of inertia")):
             sc.nonnegative(D[row], f"discs_D {name} row")
@@ -245,7 +248,8 @@ class DiscArrays:
         n = int(meta["n"])
         d._grow(n)
         d.n = n
-        d.D[:, :n] = arrays["discs_D"]
+        D = arrays["discs_D"]
+        d.D[:D.shape[0], :n] = D
         d.type_number[:n] = arrays["discs_type_number"]
         d.fix[:n] = arrays["discs_fix"]
         d.order[:n] = arrays["discs_order"]
