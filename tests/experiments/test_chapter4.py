@@ -14,10 +14,10 @@ from balldem.experiments.chapter4.values import num
 
 
 #: probes whose peak is explained to lie more than 1 % off the theory (docs/experiments/chapter4.md): the
-#: fcc's lateral-contact segment at μ = 0.5, where the peak is a transient overshoot of the friction
-#: forces; for them the settled value 0.05 % past the peak is held to 1 % instead, and the overshoot
-#: must be there
-OVERSHOOT = {"probe-fcc-w60-mu0.5", "probe-fcc-w70-mu0.5", "probe-fcc-w80-mu0.5", "probe-fcc-w50-mu0.5"}
+#: closed-gap segments of fcc at μ = 0.5 and of D′ = 2/3, where the peak is a transient overshoot of the
+#: friction forces (measured +1.60, +2.11, +1.90 %, +1.18 %); for them the settled value 0.05 % past the
+#: peak is held to 1 % instead, and the overshoot must be there
+OVERSHOOT = {"probe-fcc-w50-mu0.5", "probe-fcc-w60-mu0.5", "probe-fcc-w70-mu0.5", "probe-bct0.666667-w40"}
 
 
 def _check(out, names):

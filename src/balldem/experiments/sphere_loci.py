@@ -68,13 +68,14 @@ case, :func:`theory_curve` draws it.
 docs/experiments/chapter4.md: figs 4.4 (D′ = 2, 1, 2/3), 4.5 (fcc at μ = 0, 0.1, 0.3,
 0.5; bcc at 0.1, 0.3, 0.5), 4.6 (D′ = 2, 1.5, 1.2, 1, 0.8, 2/3), 4.9 and 4.10):
 
-* every peak lies within 0.61 % of the theory on its ray except the fcc's lateral-contact
-  segment at μ = 0.5 (ω = 50–80°: up to +2.1 %).  There the peak is a transient: when the
-  x contacts open, the inclined contacts start sliding with their friction forces still
-  in the direction set on the elastic path, not along the slip (4.25 assumes the latter);
-  as they slide the forces turn to the slip and r settles on the theory (−0.065 % at
-  ω = 60°, 0.05 % later).  The overshoot is the same at half the rate and at ten times
-  the stiffness, where it decays ten times faster (a slip of the order of the elastic
+* every peak lies within 0.61 % of the theory on its ray except on the closed-gap
+  segments at fcc μ = 0.5 (ω = 50–70°: +1.6 … +2.1 %) and D′ = 2/3 (ω = 40°: +1.18 %).
+  There the peak is a transient: when the inclined contacts start sliding (for fcc, as
+  the x contacts open), their friction forces still point where the elastic path set
+  them, not along the slip (4.25 assumes the latter); as they slide the forces turn to
+  the slip and r settles on the theory (−0.065 % at ω = 60°, −0.28 % for D′ = 2/3 at
+  40°, 0.05 % later).  The overshoot is the same at half the rate and at ten times the
+  stiffness, where it decays ten times faster (a slip of the order of the elastic
   tangential displacement).  ``point["steady_r"]`` and ``theory["steady_difference"]``
   hold the value where the probe stopped (``post_peak_strain`` past the peak);
 * on the axisymmetric rays (ω = 0, the two minor stresses tied) some arrays leave the
@@ -89,6 +90,18 @@ docs/experiments/chapter4.md: figs 4.4 (D′ = 2, 1, 2/3), 4.5 (fcc at μ = 0, 0
   non-normality of fig 4.10 (``flow["to_cone_axis_deg"]``, ``flow["to_cone_normal_deg"]``);
   viewed along the cone axis (fig 4.9(b), ``flow["axis_view_angle_to_normal_deg"]``) the
   fcc's arc flow is normal too.
+
+**cph** (hexad axis along z): the thesis and :mod:`balldem.theory` give no deviatoric
+locus, only Dantu's axisymmetric point (3.30) on ω = 0 (:func:`cph_theory_at_ray`); the
+probe runs and the DEM locus is drawn without a theory curve (−0.018 % from Dantu on
+ω = 0 at μ = 0.3; rolling takes part off it).
+
+**Measured** (the full series, ``balldem reproduce chapter4 --workers 2 --out DIR``, 186
+runs, 194 s on two loaded cores): the differences per locus, min … max, at the peak: fcc
+μ = 0: −0.064 … +0.001 %, 0.1: −0.116 … +0.015 %, 0.3: −0.170 … +0.603 %, 0.5: −0.390 …
++2.111 %; bcc μ = 0.1, 0.3, 0.5: −0.047 … −0.020 %; bct D′ = 1.5: −0.473 … −0.014 %, 1.2:
+−0.048 … −0.020 %, 0.8: −0.067 … −0.018 %, 2/3: −0.362 … +1.180 %; half the rate changes r
+by at most 0.21 % (13 probes).
 
 **μ = 0**: the fcc probe is meaningful (the triangle above); the bcc's locus is the point
 r = 0 (4.25: σ/I₁ = L = (1, 1, 1)/3), it has no deviatoric strength to probe, and the
