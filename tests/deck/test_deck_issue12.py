@@ -378,3 +378,27 @@ def test_periodic_biaxial_example_runs_shortened(tmp_path):
     a, b, c = rows(tmp_path / "run" / "fabric.csv")
     assert float(b["anisotropy"]) > float(a["anisotropy"])  # the normals turn toward the loading axis
     assert abs(float(b["direction_deg"])) > 60.0
+
+
+def test_generate_in_a_deformed_cell_is_random_placement(tmp_path):
+    """GENERATE after the cell has been sheared and compressed places through the present
+    (slanted) cell's images, as ``random_placement`` does: bit for bit the script."""
+    head = ("START\n12.0 12.0 0 1000 0\nPOLYDISPERSE IN A SHEARED CELL\nPERIODIC\n" + MATERIAL
+            + MATERIAL.replace(" 1\n", " 2\n") + "FRACTION\n0.2\n")
+    text = (head + "GENERATE\nAREA 0.25 0.5 60 5 1\nCELL\nRATE 0.05 RATE 0.02 RATE 0.2\nCYCLE\n400\n"
+            "CELL\nRATE 0.0 RATE 0.0 RATE 0.0\nGENERATE\nAREA 0.25 0.5 30 6 2\nSTOP\n")
+    d = run(text, tmp_path).model
+    m = balldem.Model(12.0, 12.0, max_discs=1000, max_walls=0, threads=1, periodic=True)
+    for k, v in (("density", 1.0), ("normal_stiffness", 1e6), ("shear_stiffness", 1e6), ("friction", 0.3)):
+        m.set_type(1, **{k: v})
+        m.set_type(2, **{k: v})
+    m.fraction = 0.2
+    random_placement(m, UniformArea(0.25, 0.5), n=60, seed=5, type=1)
+    m.set_cell_control(strain_rate={"xx": 0.05, "yy": 0.02, "xy": 0.2})
+    m.cycle(400)
+    h = m.cell_matrix
+    assert abs(h[0, 1]) > 0.01 * h[1, 1] and h[0, 0] < 12.0  # slanted and shortened
+    m.set_cell_control(strain_rate={"xx": 0.0, "yy": 0.0, "xy": 0.0})
+    p = random_placement(m, UniformArea(0.25, 0.5), n=30, seed=6, type=2)
+    assert d.n == m.n == 90 and p.cell is not None
+    same_state(d, m)

@@ -728,9 +728,6 @@ class Interpreter:
 
         v = st.values
         m = self.model
-        if m.periodic and not np.array_equal(m.cell_matrix, np.diag([m.width, m.height])):
-            raise DeckError(f"{st.where}: GENERATE: the periodic cell has deformed since START; GENERATE places "
-                            "discs in the cell as START made it (before any cycle under CELL)")
         kw = self.generate_arguments(v)
         if "n" in kw:
             too_many = memory_refusal(m.n + kw["n"])
