@@ -31,7 +31,7 @@ component (xx, yy, zz, xy, xz, yz).
 import numpy as np
 from numba import njit
 
-from balldem.spheres.contact import coulomb, shear_update
+from balldem.spheres.contact import U1, coulomb, shear_update
 from balldem.spheres.layout import (
     E_CONTACT_DAMPING, E_FRICTION, NPAIR, P_FN, P_FSX, P_FSY, P_FSZ, RADIUS, VX, VY, VZ, WX, WY, WZ, X, X_REF, Y,
     Y_REF, Z, Z_REF,
@@ -358,7 +358,21 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, CO
     the turn of the normal, d_old = d − (Δu + L·d)Δt).  ``sums`` ≥ 1: ``csum`` receives the
     Love–Weber sums Σ d_a f_b of the elastic forces on the second sphere (for the
     controller and the cell's work); 2: also the affine stiffness sums of the six
-    components that :func:`cell_control` reads."""
+    components that :func:`cell_control` reads.
+
+    Every index is unsigned (numba then indexes without the negative-index wraparound)
+    and the nine entries of L are read once, before the loops (the compiler cannot tell
+    that the stores into ``out`` and ``P`` leave L alone, so it would reload them every
+    pair); the same values and operations, so the same results bit for bit."""
+    l00 = L[0, 0]
+    l01 = L[0, 1]
+    l02 = L[0, 2]
+    l10 = L[1, 0]
+    l11 = L[1, 1]
+    l12 = L[1, 2]
+    l20 = L[2, 0]
+    l21 = L[2, 1]
+    l22 = L[2, 2]
     e_fric = 0.0
     e_damp = 0.0
     s00 = 0.0
@@ -376,19 +390,19 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, CO
     kxy = 0.0
     kxz = 0.0
     kyz = 0.0
-    for i in range(i0, i1):
-        k0 = start[i]
-        k1 = start[i + 1]
+    for i in range(np.uint64(i0), np.uint64(i1)):
+        k0 = np.uint64(start[i])
+        k1 = np.uint64(start[i + U1])
         if k0 == k1:
             continue
         xi = D[X, i]
         yi = D[Y, i]
         zi = D[Z, i]
         ri = D[RADIUS, i]
-        nq = 0
+        nq = np.uint64(0)
         for k in range(k0, k1):
-            j = pj[k]
-            c = pimg[k]
+            j = np.uint64(pj[k])
+            c = np.uint64(pimg[k])
             dx = D[X, j] + SHIFT[c, 0] - xi
             dy = D[Y, j] + SHIFT[c, 1] - yi
             dz = D[Z, j] + SHIFT[c, 2] - zi
@@ -407,7 +421,7 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, CO
             S[3, nq] = 1.0 / d
             S[4, nq] = rs - d
             SK[nq] = k
-            nq += 1
+            nq += U1
         if nq == 0:
             continue
         vxi = D[VX, i]
@@ -424,8 +438,8 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, CO
         myi = 0.0
         mzi = 0.0
         for q in range(nq):
-            k = SK[q]
-            j = pj[k]
+            k = np.uint64(SK[q])
+            j = np.uint64(pj[k])
             dx = S[0, q]
             dy = S[1, q]
             dz = S[2, q]
@@ -441,9 +455,9 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, CO
             ai = ri - 0.5 * u
             aj = rj - 0.5 * u
             # the fluctuations' difference plus the mean field's L·d
-            dvx = D[VX, j] - vxi + L[0, 0] * dx + L[0, 1] * dy + L[0, 2] * dz
-            dvy = D[VY, j] - vyi + L[1, 0] * dx + L[1, 1] * dy + L[1, 2] * dz
-            dvz = D[VZ, j] - vzi + L[2, 0] * dx + L[2, 1] * dy + L[2, 2] * dz
+            dvx = D[VX, j] - vxi + l00 * dx + l01 * dy + l02 * dz
+            dvy = D[VY, j] - vyi + l10 * dx + l11 * dy + l12 * dz
+            dvz = D[VZ, j] - vzi + l20 * dx + l21 * dy + l22 * dz
             wxj = D[WX, j]
             wyj = D[WY, j]
             wzj = D[WZ, j]
@@ -478,7 +492,7 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, CO
                 if not sliding:
                     e_damp += beta * ks * (vtx * vtx + vty * vty + vtz * vtz) * dt
             if u > overlap_limit * min(ri, rj):
-                bad[0] = k + 1
+                bad[0] = k + U1
             fx = fnt * nx + ftx
             fy = fnt * ny + fty
             fz = fnt * nz + ftz
