@@ -60,14 +60,15 @@ def motion_range(i0, i1, D, fix, F, dt, c1, c2, alpha, local, gx, gy, gz, track_
     dmax = 0.0
     e_glob = 0.0
     outside = -1
-    for i in range(i0, i1):
+    # unsigned indices: numba indexes without the negative-index wraparound
+    for i in range(np.uint64(i0), np.uint64(i1)):
         fx = D[AFX, i]
         fy = D[AFY, i]
         fz = D[AFZ, i]
         mx = 0.0
         my = 0.0
         mz = 0.0
-        for t in range(nt):
+        for t in range(np.uint64(nt)):
             fx += F[t, 0, i]
             fy += F[t, 1, i]
             fz += F[t, 2, i]
@@ -149,9 +150,9 @@ def motion_range(i0, i1, D, fix, F, dt, c1, c2, alpha, local, gx, gy, gz, track_
         if not (x >= lo[0] and x <= hi[0] and y >= lo[1] and y <= hi[1] and z >= lo[2] and z <= hi[2]
                 and abs(nwx) + abs(nwy) + abs(nwz) < 1e300):
             if not (abs(x) + abs(y) + abs(z) + abs(nwx) + abs(nwy) + abs(nwz) < 1e300):
-                return -1.0 - i, e_glob, outside
+                return -1.0 - np.int64(i), e_glob, outside
             if outside < 0:
-                outside = i
+                outside = np.int64(i)
         ddx = x - D[X_REF, i]
         ddy = y - D[Y_REF, i]
         ddz = z - D[Z_REF, i]
