@@ -22,11 +22,27 @@ membrane would touch them only after the A spheres had moved in.  The platens ar
 plane walls normal to z (friction ``platen_friction``, default 0: lubricated ends).
 
 The test: isotropic consolidation to σ1 = σ3 = ``stress`` (the top platen servo-moved in
-Python between chunks of 20 cycles, v = −v_max·clip(2(σ0 − F/A)/σ0)), then axial
+Python between chunks of 20 cycles on its own F/A with PFC's gain, :func:`servo_velocity`,
+until both platens are within 10⁻⁴ σ0 of σ0; :func:`consolidate`), then axial
 compression by the top platen at the quasi-static rate ε̇ = I/(D √(ρ/σ0)) (inertial
 number I, as the periodic test :mod:`balldem.experiments.sphere_arrays`) with σ3 held
 by the boundary, until ``max_axial_strain`` per cent or the ratio has fallen to half its
 peak.
+
+**The servo and size.**  The earlier servo, v = −v_max·clip(2(σ0 − F/A)/σ0) on the
+mean F/A of both platens with v_max = 10 ε̇ H, had a gain proportional to the sample's
+height, while the platen's immediate response to its motion is that of its own contacts
+(N × N of them, k_n each), independent of the height: the platen moved v_max·20 Δt
+per chunk, which for v_max above about 0.011 D per unit time (measured: it converged
+at N = 9 with v_max scaled by 0.9, and failed at N = 7 scaled by 1.2) overshoots by
+more than it corrects, and the loop settled into a limit cycle of 10 chunks (the top
+platen's F/A swinging between 0.13 and 1.93 σ0, the bottom's steady near 0.97 σ0; sampled
+every 1000 cycles, a multiple of the period, it looked stuck at −0.447). N = 5 and 7
+(v_max = 0.0067, 0.0095) were below the threshold, N = 9 (0.0123) above.  The gain now
+scales with the platen's contact stiffness, not the height (:func:`servo_velocity`), and
+converges from N = 5 to 13 (3600–7900 cycles); a consolidation that does not converge
+raises :class:`ConsolidationError` (an :class:`balldem.errors.InstabilityError`) with
+the platens' stresses reached.
 
 Conventions: σ1 is the Love–Weber stress σ_zz of the sphere–sphere contacts (thesis
 4.13) over the boundary's centre-line prism V = A·H
@@ -58,7 +74,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from balldem.errors import InputError
+from balldem.errors import InputError, InstabilityError
 
 RECORD_DTYPE = np.dtype([("cycle", "i8"), ("axial_strain_pct", "f8"), ("sigma1", "f8"), ("sigma3", "f8"),
                          ("ratio", "f8"), ("platen_ratio", "f8"), ("lw_xx", "f8"), ("lw_yy", "f8"),
@@ -103,6 +119,105 @@ def fcc_sample(n, layers, diameter):
     return np.concatenate(xs), np.concatenate(ys), np.concatenate(zs), np.concatenate(a)
 
 
+class ConsolidationError(InstabilityError):
+    """The isotropic consolidation's platen servo did not bring both platens to the
+    target stress within its cycle budget (not bad input: the control did not
+    converge).  ``cycles`` is the number of cycles run, ``stresses`` the bottom and top
+    platens' F/A then, ``target`` σ0."""
+
+    def __init__(self, message, *, cycles=None, stresses=None, target=None):
+        super().__init__(message)
+        self.cycles = cycles
+        self.stresses = stresses
+        self.target = target
+
+
+def build_sample(friction=0.3, *, n=5, layers=9, diameter=1.0, density=1.0, stress=1.0, stiffness_ratio=1e4,
+                 platen_friction=0.0, local_damping=0.7, fraction=0.1, fix_spin=False, shares="tributary"):
+    """The model of :func:`finite_sample` before consolidation (arguments as there, not
+    checked here): the FCC prism between the platens "bottom" and "top", the boundary
+    spheres on its four lateral faces at σ3 = ``stress``.  Returns (model, the boolean
+    mask of the boundary spheres in :func:`fcc_sample`'s order, (z_bottom, z_top) of
+    the platens)."""
+    from balldem.spheres import Model
+
+    d, s0 = diameter, stress
+    x, y, z, is_a = fcc_sample(n, layers, d * (1.0 - 1e-5))
+    x += 2.0 * d  # room for the sample to bulge (the box bounds nothing: bounded=False)
+    y += 2.0 * d
+    h = d / math.sqrt(2.0)
+    lx = (n + 5) * d
+    lz = (layers - 1) * h + 2.0 * d
+    m = Model(lx, lx, lz, bounded=False)
+    kn = stiffness_ratio * s0 * d
+    m.set_type(1, radius=0.5 * d, density=density, normal_stiffness=kn, shear_stiffness=kn, friction=friction)
+    m.set_type(2, normal_stiffness=kn, shear_stiffness=kn, friction=platen_friction)
+    nums = m.create_spheres(x, y, z, 1)
+    if fix_spin:
+        m.fix(nums, spin=True)
+    zb, zt = float(z.min()) - 0.5 * d, float(z.max()) + 0.5 * d
+    m.define_wall("bottom", (0, 0, zb), (0, 0, 1), type=2)
+    m.define_wall("top", (0, 0, zt), (0, 0, -1), type=2)
+    lo, hi = float(x[is_a].min()), float(x[is_a].max())
+    edge = is_a & ((np.abs(x - lo) < 0.1 * d) | (np.abs(x - hi) < 0.1 * d) | (np.abs(y - lo) < 0.1 * d)
+                   | (np.abs(y - hi) < 0.1 * d))
+    m.set_boundary(nums[edge], s0, axis="z", sides=4, platens=("bottom", "top"), tolerance=0.1 * d,
+                   shares=shares)
+    m.fraction = fraction
+    m.set_local_damping(local_damping)
+    return m, edge, (zb, zt)
+
+
+def platen_stresses(model):
+    """(bottom, top): each platen's force over the boundary's cross-section, F/A,
+    compression positive (walls 0 and 1 of :func:`build_sample`)."""
+    w = model.walls
+    area = model.boundary_dimensions()["area"]
+    return abs(float(w["fz"][0])) / area, abs(float(w["fz"][1])) / area
+
+
+def servo_velocity(target, measured, area, contacts, normal_stiffness, interval, cap, gain=0.5):
+    """The top platen's velocity along +z for the next ``interval`` of time (a chunk of
+    cycles): v = −g (σ0 − σ) A / (N_c k_n Δt), clipped to ± ``cap``.  The servo of
+    PFC's triaxial tests (Itasca, PFC3D manual, "servo-control": G = α A/(k_n N_c Δt),
+    α < 1): moved at v for Δt the platen corrects the fraction g of the stress error
+    against the stiffness N_c k_n of its own contacts (``contacts`` of them, ``measured``
+    its own F/A), the stiffest response the sample can give, so the loop is stable for
+    g < 1 whatever the sample's size (the softer, lagging response of the whole column
+    only slows the convergence).  Negative v compresses."""
+    v = gain * (target - measured) * area / (contacts * normal_stiffness * interval)
+    return -max(-cap, min(cap, v))
+
+
+def consolidate(model, stress, *, contacts, normal_stiffness, velocity_cap, chunk=20, tolerance=1e-4, calm=25,
+                max_cycles=200_000, gain=0.5):
+    """The isotropic consolidation of :func:`finite_sample`: between chunks of
+    ``chunk`` cycles the top platen is given :func:`servo_velocity` on its own F/A
+    (``contacts``: the platen's contacts in the lattice, the N × N end layer), until
+    both platens' F/A are within ``tolerance`` σ0 of σ0 for ``calm`` chunks running;
+    the platen is then stopped.  Returns the cycles run; raises
+    :class:`ConsolidationError` (saying what was reached) after ``max_cycles``."""
+    interval = chunk * model.timestep
+    done, quiet = 0, 0
+    while done < max_cycles:
+        model.cycle(chunk)
+        done += chunk
+        sb, st = platen_stresses(model)
+        area = model.boundary_dimensions()["area"]
+        model.set_wall_velocity("top", (0.0, 0.0, servo_velocity(stress, st, area, contacts, normal_stiffness,
+                                                                  interval, velocity_cap, gain)))
+        quiet = quiet + 1 if max(abs(sb - stress), abs(st - stress)) < tolerance * stress else 0
+        if quiet >= calm:
+            model.set_wall_velocity("top", (0.0, 0.0, 0.0))
+            return done
+    model.set_wall_velocity("top", (0.0, 0.0, 0.0))
+    raise ConsolidationError(
+        f"the isotropic consolidation did not converge: after {done} cycles the platens' F/A are "
+        f"{sb:.6g} (bottom) and {st:.6g} (top) against σ0 = {stress:.6g} (relative errors "
+        f"{(sb - stress) / stress:+.3g}, {(st - stress) / stress:+.3g}; tolerance {tolerance:g} for {calm} "
+        f"chunks of {chunk} cycles)", cycles=done, stresses=(sb, st), target=stress)
+
+
 def _check(name, v, positive=True):
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or \
             not (v > 0 if positive else v >= 0):
@@ -118,7 +233,6 @@ def finite_sample(friction=0.3, *, n=5, layers=9, diameter=1.0, density=1.0, str
     whose ``peak_stress_ratio`` is compared with ``theory`` = 2(1 + μ)/(1 − μ).  With
     ``rate_check`` the test is run again at half the rate and ``rate_check`` holds that
     peak and its relative change."""
-    from balldem.spheres import Model
     from balldem.theory.classical import dantu_fcc
 
     t0 = time.perf_counter()
@@ -137,52 +251,18 @@ def finite_sample(friction=0.3, *, n=5, layers=9, diameter=1.0, density=1.0, str
     mu_p = _check("platen_friction", platen_friction, positive=False)
     inum = _check("inertial_number", inertial_number)
     emax = _check("max_axial_strain", max_axial_strain)
-    x, y, z, is_a = fcc_sample(n, layers, d * (1.0 - 1e-5))
-    x += 2.0 * d  # room for the sample to bulge (the box bounds nothing: bounded=False)
-    y += 2.0 * d
-    h = d / math.sqrt(2.0)
-    lx = (n + 5) * d
-    lz = (layers - 1) * h + 2.0 * d
-    m = Model(lx, lx, lz, bounded=False)
-    kn = kappa * s0 * d
-    m.set_type(1, radius=0.5 * d, density=rho, normal_stiffness=kn, shear_stiffness=kn, friction=mu)
-    m.set_type(2, normal_stiffness=kn, shear_stiffness=kn, friction=mu_p)
-    nums = m.create_spheres(x, y, z, 1)
-    if fix_spin:
-        m.fix(nums, spin=True)
-    zb, zt = float(z.min()) - 0.5 * d, float(z.max()) + 0.5 * d
-    m.define_wall("bottom", (0, 0, zb), (0, 0, 1), type=2)
-    m.define_wall("top", (0, 0, zt), (0, 0, -1), type=2)
-    lo, hi = float(x[is_a].min()), float(x[is_a].max())
-    edge = is_a & ((np.abs(x - lo) < 0.1 * d) | (np.abs(x - hi) < 0.1 * d) | (np.abs(y - lo) < 0.1 * d)
-                   | (np.abs(y - hi) < 0.1 * d))
-    m.set_boundary(nums[edge], s0, axis="z", sides=4, platens=("bottom", "top"), tolerance=0.1 * d,
-                   shares=shares)
-    m.fraction = fraction
-    m.set_local_damping(local_damping)
+    m, edge, (zb, zt) = build_sample(mu, n=n, layers=layers, diameter=d, density=rho, stress=s0, stiffness_ratio=kappa,
+                                     platen_friction=mu_p, local_damping=local_damping, fraction=fraction,
+                                     fix_spin=fix_spin, shares=shares)
     rate = inum / (d * math.sqrt(rho / s0))
 
     def platen_stress():
-        """F/A: the mean of the two platens' forces over the cross-section (the servo's measure)."""
-        w = m.walls
-        return 0.5 * (abs(float(w["fz"][0])) + abs(float(w["fz"][1]))) / m.boundary_dimensions()["area"]
+        """F/A: the mean of the two platens' forces over the cross-section."""
+        return float(np.mean(platen_stresses(m)))
 
-    # isotropic consolidation: the top platen servo-moved towards σ1 = σ0
     from balldem.spheres import measure
 
-    chunk = 20
-    vmax = 10.0 * rate * (zt - zb)
-    done, calm = 0, 0
-    while done < 200_000:
-        m.cycle(chunk)
-        done += chunk
-        err = (s0 - platen_stress()) / s0
-        m.set_wall_velocity("top", (0.0, 0.0, -vmax * max(-1.0, min(1.0, 2.0 * err))))
-        calm = calm + 1 if abs(err) < 1e-3 else 0
-        if calm >= 25:
-            break
-    else:
-        raise InputError(f"the isotropic consolidation did not reach σ0 = {s0} in {done} cycles")
+    done = consolidate(m, s0, contacts=n * n, normal_stiffness=kappa * s0 * d, velocity_cap=10.0 * rate * (zt - zb))
     m.set_wall_velocity("top", (0.0, 0.0, 0.0))
     m.cycle(200)
     dims = m.boundary_dimensions()
