@@ -116,19 +116,26 @@ def coulomb(fx, fy, fz, fmax, ks, vtx, vty, vtz, beta, track_energy):
 PB = 64
 # the rows' offsets in ``W`` (row × PB), unsigned, as every index of the kernels: numba then
 # indexes without the negative-index wraparound (a compare and a select per load or store)
-_ROWS = [np.uint64(k * PB) for k in range(34)]
+_ROWS = [np.uint64(k * PB) for k in range(37)]
 (Q_DX, Q_DY, Q_DZ, Q_RI, Q_RJ, Q_KN, Q_KS, Q_MU, Q_COH, Q_DVX, Q_DVY, Q_DVZ, Q_WIX, Q_WIY, Q_WIZ,
  Q_WJX, Q_WJY, Q_WJZ, Q_FSX, Q_FSY, Q_FSZ) = _ROWS[:21]
 # the law's results (the stored shear force over its input)
 (Q_FX, Q_FY, Q_FZ, Q_QX, Q_QY, Q_QZ, Q_AI, Q_AJ, Q_FN, Q_OV, Q_EF, Q_ED, Q_ET) = _ROWS[21:34]
-NQ = 34
+# the unit normal, for the deforming cell's sums (:func:`cell_pairs_blocked`)
+(Q_NX, Q_NY, Q_NZ) = _ROWS[34:37]
+NQ = 37
+# after the rows, the cell's NSUMS sums (:mod:`balldem.spheres.cellkernels`) as they are summed
+Q_SUMS = np.uint64(NQ * PB)
+NSUMS_W = 15
+NW = NQ * PB + 16  # the scratch's length
 U1 = np.uint64(1)
 
 
 @njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
-def _block_law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0):
+def _block_law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0, store_normal=False):
     """The contact law (module docstring) of the nq pairs gathered in ``W``; ``uniform``:
-    every pair has the materials kn0, ks0, mu0, coh0 (one type), not gathered."""
+    every pair has the materials kn0, ks0, mu0, coh0 (one type), not gathered;
+    ``store_normal``: the unit normals kept for the cell's sums."""
     for q in range(nq):
         dx = W[Q_DX + q]
         dy = W[Q_DY + q]
@@ -211,13 +218,19 @@ def _block_law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, 
             W[Q_EF + q] = fmax * (f - fmax) / ks if sliding else 0.0
             W[Q_ED + q] = beta * kn * vn * vn * dt
             W[Q_ET + q] = 0.0 if sliding else beta * ks * (vtx * vtx + vty * vty + vtz * vtz) * dt
+        if store_normal:
+            W[Q_NX + q] = nx
+            W[Q_NY + q] = ny
+            W[Q_NZ + q] = nz
 
 
 @njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def _block_scatter(W, WK, nq, start, pj, P, out, bad, track_energy, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric,
-                   e_damp):
+                   e_damp, sums=0, uniform=True, kn0=0.0, ks0=0.0):
     """Sums the forces of the nq pairs of the block into ``out`` in the list's order: on j
-    as each pair comes, on i (``row``, its sums carried in fxi … mzi) when its row ends.
+    as each pair comes, on i (``row``, its sums carried in fxi … mzi) when its row ends;
+    ``sums`` ≥ 1: the deforming cell's sums too, in the list's order (those of
+    :func:`cell_pairs_blocked`, kept in ``W`` after its rows).
     Every index is unsigned (no wraparound code); ``row_end`` is the end of row's pairs."""
     row_end = np.uint64(start[row + U1])
     for q in range(nq):
@@ -272,6 +285,48 @@ def _block_scatter(W, WK, nq, start, pj, P, out, bad, track_energy, row, fxi, fy
         mxi -= ai * qx
         myi -= ai * qy
         mzi -= ai * qz
+        if sums > 0:
+            # the elastic force on j (the stress of measure.stress_tensor)
+            dx = W[Q_DX + q]
+            dy = W[Q_DY + q]
+            dz = W[Q_DZ + q]
+            nx = W[Q_NX + q]
+            ny = W[Q_NY + q]
+            nz = W[Q_NZ + q]
+            fn = W[Q_FN + q]
+            ex = fn * nx + W[Q_FSX + q]
+            ey = fn * ny + W[Q_FSY + q]
+            ez = fn * nz + W[Q_FSZ + q]
+            W[Q_SUMS + 0] += dx * ex
+            W[Q_SUMS + 1] += dx * ey
+            W[Q_SUMS + 2] += dx * ez
+            W[Q_SUMS + 3] += dy * ex
+            W[Q_SUMS + 4] += dy * ey
+            W[Q_SUMS + 5] += dy * ez
+            W[Q_SUMS + 6] += dz * ex
+            W[Q_SUMS + 7] += dz * ey
+            W[Q_SUMS + 8] += dz * ez
+            if sums > 1:
+                # k_n a_n² + k_s ‖a_t‖² = k_s ‖a‖² + (k_n − k_s) a_n², a = E_c·d
+                if uniform:
+                    kn = kn0
+                    ks = ks0
+                else:
+                    kn = W[Q_KN + q]
+                    ks = W[Q_KS + q]
+                dk = kn - ks
+                a = nx * dx
+                W[Q_SUMS + 9] += ks * dx * dx + dk * a * a
+                a = ny * dy
+                W[Q_SUMS + 10] += ks * dy * dy + dk * a * a
+                a = nz * dz
+                W[Q_SUMS + 11] += ks * dz * dz + dk * a * a
+                a = nx * dy + ny * dx
+                W[Q_SUMS + 12] += 0.5 * (ks * (dx * dx + dy * dy) + dk * a * a)
+                a = nx * dz + nz * dx
+                W[Q_SUMS + 13] += 0.5 * (ks * (dx * dx + dz * dz) + dk * a * a)
+                a = ny * dz + nz * dy
+                W[Q_SUMS + 14] += 0.5 * (ks * (dy * dy + dz * dz) + dk * a * a)
     return row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp
 
 
@@ -292,6 +347,23 @@ def _block(W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_ene
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+def _block_cell(W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0,
+                row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp, sums):
+    """:func:`_block` in the deforming cell, the cell's sums (``sums`` ≥ 1) with the scatter."""
+    if uniform:
+        if track_energy:
+            _block_law(W, nq, dt, beta, overlap_limit, True, True, kn0, ks0, mu0, coh0, True)
+        else:
+            _block_law(W, nq, dt, beta, overlap_limit, False, True, kn0, ks0, mu0, coh0, True)
+    elif track_energy:
+        _block_law(W, nq, dt, beta, overlap_limit, True, False, kn0, ks0, mu0, coh0, True)
+    else:
+        _block_law(W, nq, dt, beta, overlap_limit, False, False, kn0, ks0, mu0, coh0, True)
+    return _block_scatter(W, WK, nq, start, pj, P, out, bad, track_energy, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric,
+                          e_damp, sums, uniform, kn0, ks0)
+
+
+@njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, COH, dt, beta, out, energy,
                        track_energy, overlap_limit, bad, W, WK):
     """Forces of the neighbour pairs of spheres i0 ≤ i < i1 (half list, j > i; the image
@@ -302,6 +374,30 @@ def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, 
     (PB pair indices) a block of PB at a time, the law is applied to the block
     in one loop without branches (SIMD) and the results are scattered in the list's
     order, so that the sums, and the results, are those of one pair after the other."""
+    _pairs(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, COH, dt, beta, out, energy, track_energy,
+           overlap_limit, bad, W, WK, False, SHIFT, SHIFT[0], 0)
+
+
+@njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+def cell_pairs_blocked(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, COH, dt, beta, out, energy,
+                       track_energy, overlap_limit, bad, W, WK, L, csum, sums):
+    """:func:`sphere_pairs_range` in the deforming periodic cell (:mod:`balldem.spheres.cellkernels`):
+    the relative velocity gains the mean field L·d (velocities are fluctuations; also in
+    the turn of the normal, d_old = d − (Δu + L·d)Δt).  ``sums`` ≥ 1: ``csum`` receives the
+    Love–Weber sums Σ d_a f_b of the elastic forces on the second sphere (for the
+    controller and the cell's work); 2: also the affine stiffness sums of the six
+    components that :func:`balldem.spheres.cellkernels.cell_control` reads.  The same
+    operations in the same order as the pair-by-pair kernel it replaced
+    (``cellkernels.cell_pairs_range`` up to commit eb3bbf6), so the same results bit for
+    bit (tests/spheres/test_pinned_states.py, the cell under mixed control)."""
+    _pairs(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, COH, dt, beta, out, energy, track_energy,
+           overlap_limit, bad, W, WK, True, L, csum, sums)
+
+
+@njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+def _pairs(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, COH, dt, beta, out, energy, track_energy,
+           overlap_limit, bad, W, WK, moving, L, csum, sums):
+    """The body of :func:`sphere_pairs_range` (``moving`` false) and of :func:`cell_pairs_blocked`."""
     e_fric = 0.0
     e_damp = 0.0
     row = np.uint64(i0)  # the row of the sums fxi … mzi (a row's pairs follow those of the rows before)
@@ -318,6 +414,21 @@ def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, 
     ks0 = KS[0, 0]
     mu0 = MU[0, 0]
     coh0 = COH[0, 0]
+    # the deforming cell's L, read once (the compiler cannot tell that the stores leave it alone)
+    l00 = l01 = l02 = l10 = l11 = l12 = l20 = l21 = l22 = 0.0
+    if moving:
+        l00 = L[0, 0]
+        l01 = L[0, 1]
+        l02 = L[0, 2]
+        l10 = L[1, 0]
+        l11 = L[1, 1]
+        l12 = L[1, 2]
+        l20 = L[2, 0]
+        l21 = L[2, 1]
+        l22 = L[2, 2]
+        if sums > 0:
+            for q in range(NSUMS_W):
+                W[Q_SUMS + q] = 0.0
     # every index unsigned: numba indexes with it without the negative-index wraparound
     for i in range(np.uint64(i0), np.uint64(i1)):
         k0 = np.uint64(start[i])
@@ -361,9 +472,15 @@ def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, 
             W[Q_DZ + nq] = dz
             W[Q_RI + nq] = ri
             W[Q_RJ + nq] = rj
-            W[Q_DVX + nq] = D[VX, j] - vxi
-            W[Q_DVY + nq] = D[VY, j] - vyi
-            W[Q_DVZ + nq] = D[VZ, j] - vzi
+            if moving:
+                # the fluctuations' difference plus the mean field's L·d
+                W[Q_DVX + nq] = D[VX, j] - vxi + l00 * dx + l01 * dy + l02 * dz
+                W[Q_DVY + nq] = D[VY, j] - vyi + l10 * dx + l11 * dy + l12 * dz
+                W[Q_DVZ + nq] = D[VZ, j] - vzi + l20 * dx + l21 * dy + l22 * dz
+            else:
+                W[Q_DVX + nq] = D[VX, j] - vxi
+                W[Q_DVY + nq] = D[VY, j] - vyi
+                W[Q_DVZ + nq] = D[VZ, j] - vzi
             W[Q_WIX + nq] = wxi
             W[Q_WIY + nq] = wyi
             W[Q_WIZ + nq] = wzi
@@ -376,14 +493,24 @@ def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, 
             WK[nq] = k
             nq += U1
             if nq == PB:
-                row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp = _block(
-                    W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0, row,
-                    fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp)
+                if moving:
+                    row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp = _block_cell(
+                        W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0,
+                        coh0, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp, sums)
+                else:
+                    row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp = _block(
+                        W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0,
+                        coh0, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp)
                 nq = np.uint64(0)
     if nq > 0:
-        row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp = _block(
-            W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0, row, fxi,
-            fyi, fzi, mxi, myi, mzi, e_fric, e_damp)
+        if moving:
+            row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp = _block_cell(
+                W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0,
+                row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp, sums)
+        else:
+            row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp = _block(
+                W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0,
+                row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp)
     if row < np.uint64(i1):
         out[0, row] += fxi
         out[1, row] += fyi
@@ -391,6 +518,9 @@ def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, 
         out[3, row] += mxi
         out[4, row] += myi
         out[5, row] += mzi
+    if moving and sums > 0:
+        for q in range(NSUMS_W):
+            csum[q] += W[Q_SUMS + q]
     if track_energy:
         energy[E_FRICTION] += e_fric
         energy[E_CONTACT_DAMPING] += e_damp

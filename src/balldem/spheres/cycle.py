@@ -30,9 +30,9 @@ from numba import njit, prange
 
 from balldem.spheres.boundarykernels import boundary_forces
 from balldem.spheres.cellkernels import (
-    C_K0, NCOMP, STIFFNESS_EVERY, STRESS, affine_since_build, cell_control, cell_pairs_range,
+    C_K0, NCOMP, STIFFNESS_EVERY, STRESS, affine_since_build, cell_control,
 )
-from balldem.spheres.contact import sphere_pairs_range, sphere_walls
+from balldem.spheres.contact import cell_pairs_blocked, sphere_pairs_range, sphere_walls
 from balldem.spheres.layout import (
     AFX, AFY, AFZ, E_CELL_WORK, E_GLOBAL_DAMPING, E_WALL_WORK, FIX_SPIN, FIX_X, FIX_Y, FIX_Z, FX, FY, FZ, INV_INERTIA, INV_MASS, MX, MY, MZ,
     NEEDS_REBUILD, NOT_FINITE, OK, OUTSIDE, OVERLAP_TOO_LARGE, TOO_FAST, VX, VY, VZ, W_FX, W_FY, W_FZ, W_NX, W_NY, W_NZ, W_PX,
@@ -191,8 +191,9 @@ def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work, cell, bo
     ``work.info[0]`` receives the offending sphere or pair of an instability.
 
     The cell at rest (no component held or moving) runs the fixed box's pair kernel
-    with the image table h·k; a moving cell runs :func:`balldem.spheres.cellkernels.cell_pairs_range`
-    (L·d in the relative velocity, the stress and stiffness sums), then the controller
+    with the image table h·k; a moving cell runs the same blocked kernel with L·d in the
+    relative velocity and the stress and stiffness sums in its scatter
+    (:func:`balldem.spheres.contact.cell_pairs_blocked`), then the controller
     after the contact pass and before the motion, as the 2-D cycle
     (:func:`balldem.kernels.cycle2d.run_cycles`).
     """
@@ -247,10 +248,10 @@ def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work, cell, bo
         # 1. contact forces: pairs in parallel chunks, then the walls
         for t in prange(nt):
             if moving:
-                cell_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.img,
-                                 pairs.P, pairs.shift, KN, KS, MU, COH, dt, motion.beta, F[t], energy[t], track,
-                                 motion.overlap_limit, bad[t:t + 1], work.S[t], work.SK[t], cell.vel, cell.sums[t],
-                                 level)
+                cell_pairs_blocked(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.img,
+                                   pairs.P, pairs.shift, KN, KS, MU, COH, dt, motion.beta, F[t], energy[t], track,
+                                   motion.overlap_limit, bad[t:t + 1], work.W[t], work.WK[t], cell.vel, cell.sums[t],
+                                   level)
             else:
                 sphere_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj,
                                    pairs.img, pairs.P, pairs.shift, KN, KS, MU, COH, dt, motion.beta, F[t],

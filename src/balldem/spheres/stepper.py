@@ -21,7 +21,7 @@ from balldem.errors import InputError, InstabilityError, WorkingSpaceError
 from balldem.kernels.neighbours2d import balanced_chunks
 from balldem.spheres import layout as L
 from balldem.spheres.boundary import SphereBoundary
-from balldem.spheres.contact import NQ, PB
+from balldem.spheres.contact import NW, PB
 from balldem.spheres.cycle import run_cycles
 from balldem.spheres.state import PairKernel, WallKernel
 
@@ -52,9 +52,7 @@ class WorkKernel(NamedTuple):
     F: np.ndarray  # (chunks, 6, capacity) per-chunk force and moment buffers
     energy: np.ndarray  # (chunks, NENERGY)
     info: np.ndarray  # (2,) status details
-    S: np.ndarray  # (chunks, 5, longest row) per-chunk scratch of the pair kernel's first pass
-    SK: np.ndarray  # (chunks, longest row) its pair indices
-    W: np.ndarray  # (chunks, NQ·PB) per-chunk scratch of the fixed box's pair kernel (:mod:`balldem.spheres.contact`)
+    W: np.ndarray  # (chunks, NW) per-chunk scratch of the blocked pair kernel (:mod:`balldem.spheres.contact`)
     WK: np.ndarray  # (chunks, PB) its pair indices (unsigned, as every index of that kernel)
 
 
@@ -80,9 +78,7 @@ class Stepper:
         self.tables = None
         self.wall_types = np.zeros(0, np.int32)
         self.chunks = None
-        self._S = None  # the pair kernel's scratch (:meth:`scratch`)
-        self._SK = None
-        self._W = None  # the blocked pair kernel's scratch
+        self._W = None  # the blocked pair kernel's scratch (:meth:`scratch`)
         self._WK = None
         self._no_boundary = SphereBoundary.inactive()
 
@@ -133,18 +129,13 @@ class Stepper:
         return PairKernel(c.start, c.pj, c.img, c.P, self.chunks, self.m.shift)
 
     def scratch(self):
-        """The pair kernel's scratch, sized to the longest row of the list (allocated
-        when the list grows, not per cycle)."""
-        c = self.m.contacts_state
-        longest = int(np.diff(c.start).max()) if c.start.shape[0] > 1 else 0
-        shape = (self.m.threads, 5, max(longest, 1))
-        if self._S is None or self._S.shape[0] != shape[0] or self._S.shape[2] < shape[2]:
-            self._S = np.zeros(shape)
-            self._SK = np.zeros((shape[0], shape[2]), np.int64)
-        if self._W is None or self._W.shape[0] != shape[0]:
-            self._W = np.zeros((shape[0], NQ * PB))
-            self._WK = np.zeros((shape[0], PB), np.uint64)
-        return self._S, self._SK, self._W, self._WK
+        """The pair kernel's scratch, a block's rows per chunk (allocated when the chunk
+        count changes, not per cycle)."""
+        threads = self.m.threads
+        if self._W is None or self._W.shape[0] != threads:
+            self._W = np.zeros((threads, NW))
+            self._WK = np.zeros((threads, PB), np.uint64)
+        return self._W, self._WK
 
     def run(self, ncycles, dt):
         m = self.m
