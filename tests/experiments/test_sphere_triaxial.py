@@ -5,8 +5,9 @@ check, the free-surface rolling that lowers it, the picture, bad input named."""
 import numpy as np
 import pytest
 
-from balldem.errors import InputError
-from balldem.experiments.sphere_triaxial import finite_sample
+from balldem.errors import InputError, InstabilityError
+from balldem.experiments.sphere_triaxial import (ConsolidationError, build_sample, consolidate, deficit_fit,
+                                                 finite_sample, platen_stresses, servo_velocity, size_series)
 
 
 @pytest.mark.parametrize("mu", [0.1, 0.3])
@@ -73,3 +74,74 @@ def test_bad_input_is_named(kwargs, argument):
     with pytest.raises(InputError) as exc:
         finite_sample(**args)
     assert str(exc.value).startswith(argument)
+
+
+def test_servo_corrects_a_fraction_of_the_error_against_the_platen_contacts():
+    """The consolidation servo (PFC's G = α A/(k_n N_c Δt)): moved at v for the interval,
+    the platen corrects the fraction g of the stress error against the stiffness of its
+    own N_c contacts — independent of the sample's height (the old gain, v_max = 10 ε̇ H,
+    grew with it) — compressing (v < 0) when under-stressed, clipped to the cap."""
+    area, nc, kn, dt = 64.0, 81, 1e4, 0.03
+    for err in (0.3, -0.2, 1e-3):
+        v = servo_velocity(1.0, 1.0 - err, area, nc, kn, dt, cap=1.0, gain=0.5)
+        assert np.sign(v) == -np.sign(err)
+        assert -v * dt * nc * kn / area == pytest.approx(0.5 * err, rel=1e-12)
+    assert servo_velocity(1.0, 0.0, area, nc, kn, dt, cap=1e-4) == -1e-4
+    assert servo_velocity(1.0, 5.0, area, nc, kn, dt, cap=1e-4) == 1e-4
+
+
+def test_n9_consolidates():
+    """9 × 9 × 17 (1241 spheres), which the old servo (gain growing with the height) left
+    in a limit cycle of the top platen between 0.13 and 1.93 σ0: both platens reach σ0 to
+    10⁻⁴ (measured 5780 cycles with free spins), the contacts' Love–Weber stress
+    isotropic to 10⁻⁴ after the platen stops."""
+    from balldem.spheres import measure
+
+    m, edge, (zb, zt) = build_sample(0.3, n=9, layers=17)
+    cycles = consolidate(m, 1.0, contacts=81, normal_stiffness=1e4, velocity_cap=10.0 * 1e-4 * (zt - zb))
+    assert cycles < 20_000
+    np.testing.assert_allclose(platen_stresses(m), 1.0, atol=1e-4)
+    m.cycle(200)
+    lw = measure.stress_tensor(m, volume=m.boundary_dimensions()["volume"], walls=False)
+    np.testing.assert_allclose(np.diag(lw), 1.0, rtol=1e-4)
+
+
+def test_a_consolidation_that_does_not_converge_says_what_it_reached():
+    """Not bad input: a ConsolidationError (an InstabilityError, not an InputError)
+    naming the cycles and the platens' stresses reached."""
+    m, edge, (zb, zt) = build_sample(0.3)
+    with pytest.raises(ConsolidationError) as exc:
+        consolidate(m, 1.0, contacts=25, normal_stiffness=1e4, velocity_cap=1e-3, max_cycles=100)
+    e = exc.value
+    assert isinstance(e, InstabilityError) and not isinstance(e, InputError)
+    assert e.cycles == 100 and len(e.stresses) == 2 and e.target == 1.0
+    assert "after 100 cycles" in str(e) and f"{e.stresses[1]:.6g} (top)" in str(e)
+    assert tuple(m.walls["vz"]) == (0.0, 0.0)  # the platen is left at rest
+
+
+def test_deficit_fit_recovers_a_line_in_one_over_n():
+    n = np.array([5, 7, 9, 11, 13])
+    f = deficit_fit(n, 0.01 + 0.8 / n)
+    assert f["intercept"] == pytest.approx(0.01, abs=1e-12) and f["slope"] == pytest.approx(0.8, rel=1e-12)
+    assert f["rms"] < 1e-12 < f["rms0"]
+    assert deficit_fit(n, 0.8 / n)["slope0"] == pytest.approx(0.8, rel=1e-12)
+
+
+@pytest.mark.slow
+def test_size_series_free_spin_deficit_falls_with_size():
+    """The size series N = 5 … 13, 2N − 1 layers, μ = 0.3, at I = 5·10⁻⁵ (half the
+    default rate: at 10⁻⁴ the spins-held peak of N = 13 is 0.7 % high, dynamic — the
+    rate's effect grows about as H², docs/experiments/sphere_triaxial.md).  With spins
+    held the peak is the theory's within 0.5 % at every size; with free spins the
+    deficit falls monotonically with N, about as 1/N (the fit's slope positive and the
+    straight line in 1/N a fair fit), and its extrapolation N → ∞ is small against the
+    deficit at N = 5 (measured: see the docs)."""
+    rows, fit = size_series(0.3, (5, 7, 9, 11, 13), inertial_number=5e-5)
+    held = [r for r in rows if r["spins"] == "held"]
+    free = [r for r in rows if r["spins"] == "free"]
+    for r in held:
+        assert abs(r["difference"]) < 0.005, r
+    deficits = [-r["difference"] for r in free]
+    assert all(a > b > 0 for a, b in zip(deficits, deficits[1:])), deficits
+    assert fit["slope"] > 0 and fit["rms"] < 0.1 * deficits[-1], fit
+    assert abs(fit["intercept"]) < 0.25 * deficits[0], fit

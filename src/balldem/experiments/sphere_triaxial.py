@@ -322,3 +322,78 @@ def finite_sample(friction=0.3, *, n=5, layers=9, diameter=1.0, density=1.0, str
                           "change": half.peak_stress_ratio / res.peak_stress_ratio - 1.0}
     res.seconds = time.perf_counter() - t0
     return res
+
+
+def deficit_fit(sizes, deficits):
+    """Least-squares fits of the deficits δ(N) = 1 − R/R_theory against 1/N (the
+    surface fraction: the boundary spheres are 4(N − 1)/N² of an A layer, the end
+    layers 2/(2N − 1) of the layers): δ = a + b/N (``intercept`` a, the limit N → ∞,
+    ``slope`` b, ``rms`` of the residuals) and δ = b₀/N through the origin (``slope0``,
+    ``rms0``): a surface effect gives a ≈ 0 and rms0 ≈ rms."""
+    x = 1.0 / np.asarray(sizes, float)
+    y = np.asarray(deficits, float)
+    b, a = np.polyfit(x, y, 1)
+    rms = float(np.sqrt(np.mean((y - (a + b * x)) ** 2)))
+    b0 = float(x @ y / (x @ x))
+    rms0 = float(np.sqrt(np.mean((y - b0 * x) ** 2)))
+    return {"intercept": float(a), "slope": float(b), "rms": rms, "slope0": b0, "rms0": rms0}
+
+
+def size_series(friction=0.3, sizes=(5, 7, 9, 11, 13), *, max_axial_strain=0.3, records=60, progress=None, **options):
+    """The test at N × N × (2N − 1) for each N of ``sizes``, spins held and free:
+    a list of dicts (n, layers, spheres, spins, peak, strain at the peak, difference
+    from 2(1 + μ)/(1 − μ), consolidation cycles, seconds) and the :func:`deficit_fit` of
+    the free-spin deficits.  ``options`` go to :func:`finite_sample`; ``progress`` is
+    called with each row."""
+    rows = []
+    for n in sizes:
+        for fix in (True, False):
+            r = finite_sample(friction, n=n, layers=2 * n - 1, fix_spin=fix, max_axial_strain=max_axial_strain,
+                              records=records, **options)
+            row = {"n": n, "layers": 2 * n - 1, "spheres": r.spheres, "spins": "held" if fix else "free",
+                   "peak": r.peak_stress_ratio, "theory": r.theory, "difference": r.difference,
+                   "strain": r.peak_axial_strain_pct, "consolidation": r.consolidation_cycles,
+                   "seconds": r.seconds}
+            if r.rate_check is not None:
+                row["half_rate_peak"] = r.rate_check["peak_stress_ratio"]
+                row["half_rate_change"] = r.rate_check["change"]
+            rows.append(row)
+            if progress is not None:
+                progress(row)
+    free = [r for r in rows if r["spins"] == "free"]
+    fit = deficit_fit([r["n"] for r in free], [-r["difference"] for r in free]) if len(free) >= 2 else None
+    return rows, fit
+
+
+def main(argv=None):
+    """``python -m balldem.experiments.sphere_triaxial --friction 0.3 --sizes 5,7,9,11,13``:
+    the size series (:func:`size_series`) as a Markdown table and the fit."""
+    import argparse
+
+    p = argparse.ArgumentParser(prog="python -m balldem.experiments.sphere_triaxial")
+    p.add_argument("--friction", type=float, default=0.3)
+    p.add_argument("--sizes", default="5,7,9,11,13")
+    p.add_argument("--inertial-number", type=float, default=1e-4)
+    p.add_argument("--rate-check", action="store_true")
+    a = p.parse_args(argv)
+    sizes = tuple(int(v) for v in a.sizes.split(","))
+    print("| μ | N | layers | spheres | spins | I | peak R | 2(1+μ)/(1−μ) | difference | strain at peak % "
+          "| consolidation cycles | s |" + (" half-rate peak | change |" if a.rate_check else ""))
+    print("|---" * (12 + 2 * a.rate_check) + "|")
+
+    def show(r):
+        extra = (f" {r['half_rate_peak']:.4f} | {100 * r['half_rate_change']:+.2f} % |" if "half_rate_peak" in r
+                 else "")
+        print(f"| {a.friction} | {r['n']} | {r['layers']} | {r['spheres']} | {r['spins']} | {a.inertial_number:g} "
+              f"| {r['peak']:.4f} | {r['theory']:.4f} | {100 * r['difference']:+.2f} % | {r['strain']:.3f} "
+              f"| {r['consolidation']} | {r['seconds']:.0f} |" + extra, flush=True)
+
+    _, fit = size_series(a.friction, sizes, inertial_number=a.inertial_number, rate_check=a.rate_check,
+                         progress=show)
+    if fit is not None:
+        print(f"\nfree-spin deficit δ = a + b/N: a = {100 * fit['intercept']:+.2f} %, b = {100 * fit['slope']:.1f} %, "
+              f"rms {100 * fit['rms']:.2f} %; δ = b0/N: b0 = {100 * fit['slope0']:.1f} %, rms {100 * fit['rms0']:.2f} %")
+
+
+if __name__ == "__main__":
+    main()
