@@ -6,7 +6,7 @@ The pins guard the speed work on the kernels (:mod:`balldem.spheres.contact`,
 its order keeps every bit of these states.  A change that cannot (a different order of
 summation) must regenerate the pins in its own commit and say why::
 
-    .venv/bin/python -m tests.spheres.test_pinned_states   # rewrites tests/spheres/pins/*.npz
+    .venv/bin/python -m tests.spheres.test_pinned_states [scene …]   # rewrites tests/spheres/pins/*.npz
 
 The scenes, between them, take every path of the contact pass:
 
@@ -18,7 +18,9 @@ The scenes, between them, take every path of the contact pass:
   lid, local and Rayleigh damping: collisions, sliding, rebuilds and the spatial
   re-sorting (1 and 2 threads; energy tracked with 2);
 * ``lattice_at_rest``: the benchmark's scene (periodic FCC lattice, the periodic cell at
-  rest), small, 1 and 2 threads.
+  rest), small, 1 and 2 threads;
+* ``cell_two_materials``: the deforming cell with two materials (the per-pair tables in the
+  cell's kernel, the stiffness sums of a held shear stress).
 
 Everything is compared in sphere-number order, so a pin also holds across re-sortings
 that keep the order of every sum.
@@ -76,6 +78,27 @@ def _cell_mixed(threads):
     return m, 1500
 
 
+def _cell_two_materials(threads):
+    g = gas(n=300, box=8.0, friction=0.3, seed=4, threads=threads, speed=0.2)
+    sp = g.spheres
+    m = Model(8.0, 8.0, 8.0, periodic=True, threads=threads)
+    m.PARALLEL_MIN_SPHERES = 0
+    m.set_type(1, radius=0.5, density=1.0, normal_stiffness=1e5, shear_stiffness=8e4, friction=0.3)
+    m.set_type(2, radius=0.45, density=1.3, normal_stiffness=7e4, shear_stiffness=5e4, friction=0.45)
+    two = (np.arange(sp.size) % 3) == 0
+    order = np.concatenate([np.nonzero(~two)[0], np.nonzero(two)[0]])
+    m.create_spheres(sp["x"][~two], sp["y"][~two], sp["z"][~two], 1)
+    m.create_spheres(sp["x"][two], sp["y"][two], sp["z"][two], 2)
+    m.set_velocities(velocity=np.stack([sp[a][order] for a in ("vx", "vy", "vz")], axis=1),
+                     spin=np.stack([sp[a][order] for a in ("wx", "wy", "wz")], axis=1))
+    m.fraction = 0.1
+    m.set_local_damping(0.3)
+    m.track_energy = True
+    m.set_cell_control(stress={"xx": 100.0, "yy": 100.0, "xz": 0.0},
+                       strain_rate={"zz": -2e-4 / m.timestep, "xy": 1e-5 / m.timestep})
+    return m, 1500
+
+
 def _gas(threads):
     m = gas(n=1500, box=15.0, friction=0.4, periodic=(True, True, False), threads=threads, seed=11)
     m.PARALLEL_MIN_SPHERES = 0
@@ -101,9 +124,10 @@ def _lattice_at_rest(threads):
     return m, 300
 
 
-SCENES = {"box_lattice": _box_lattice, "cell_mixed": _cell_mixed, "gas": _gas, "lattice_at_rest": _lattice_at_rest}
+SCENES = {"box_lattice": _box_lattice, "cell_mixed": _cell_mixed, "gas": _gas, "lattice_at_rest": _lattice_at_rest,
+          "cell_two_materials": _cell_two_materials}
 CASES = [("box_lattice", 1), ("box_lattice", 2), ("cell_mixed", 1), ("cell_mixed", 2), ("gas", 1), ("gas", 2),
-         ("lattice_at_rest", 1), ("lattice_at_rest", 2)]
+         ("lattice_at_rest", 1), ("lattice_at_rest", 2), ("cell_two_materials", 1), ("cell_two_materials", 2)]
 
 SPHERE_FIELDS = ("x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz", "mx", "my", "mz")
 CONTACT_FIELDS = ("sphere1", "sphere2", "fn", "fsx", "fsy", "fsz")
@@ -148,9 +172,11 @@ def test_state_is_bit_identical_to_its_pin(scene, threads):
             f"(largest difference {np.max(np.abs(a.astype(float) - b.astype(float))) if a.size else 0:.3g})"
 
 
-def write_pins():
+def write_pins(scenes=None):
     os.makedirs(PINS, exist_ok=True)
     for scene, threads in CASES:
+        if scenes and scene not in scenes:
+            continue
         state = run_state(scene, threads)
         np.savez_compressed(_path(scene, threads), **state)
         print(f"{scene} {threads} thr: {state['s_x'].size} spheres, {state['c_fn'].size} contacts, "
@@ -158,4 +184,6 @@ def write_pins():
 
 
 if __name__ == "__main__":
-    write_pins()
+    import sys
+
+    write_pins(sys.argv[1:])  # the scenes named, or all
