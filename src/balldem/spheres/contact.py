@@ -414,6 +414,8 @@ def _pairs(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, COH, dt, bet
     ks0 = KS[0, 0]
     mu0 = MU[0, 0]
     coh0 = COH[0, 0]
+    # the image table flat (the shift of code c at 3c: its address without a multiply by a stride)
+    SH = SHIFT.reshape(SHIFT.size)
     # the deforming cell's L, read once (the compiler cannot tell that the stores leave it alone)
     l00 = l01 = l02 = l10 = l11 = l12 = l20 = l21 = l22 = 0.0
     if moving:
@@ -448,10 +450,10 @@ def _pairs(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, COH, dt, bet
         ti = dtype[i]
         for k in range(k0, k1):
             j = np.uint64(pj[k])
-            c = np.uint64(pimg[k])
-            dx = D[X, j] + SHIFT[c, 0] - xi
-            dy = D[Y, j] + SHIFT[c, 1] - yi
-            dz = D[Z, j] + SHIFT[c, 2] - zi
+            c = np.uint64(3) * np.uint64(pimg[k])
+            dx = D[X, j] + SH[c] - xi
+            dy = D[Y, j] + SH[c + U1] - yi
+            dz = D[Z, j] + SH[c + np.uint64(2)] - zi
             rj = D[RADIUS, j]
             rs = ri + rj
             d2 = dx * dx + dy * dy + dz * dz
