@@ -40,7 +40,7 @@ platen's F/A swinging between 0.13 and 1.93 σ0, the bottom's steady near 0.97 �
 every 1000 cycles, a multiple of the period, it looked stuck at −0.447). N = 5 and 7
 (v_max = 0.0067, 0.0095) were below the threshold, N = 9 (0.0123) above.  The gain now
 scales with the platen's contact stiffness, not the height (:func:`servo_velocity`), and
-converges from N = 5 to 13 (3600–7900 cycles); a consolidation that does not converge
+converges from N = 5 to 13 (4700–10 800 cycles); a consolidation that does not converge
 raises :class:`ConsolidationError` (an :class:`balldem.errors.InstabilityError`) with
 the platens' stresses reached.
 
