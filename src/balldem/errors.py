@@ -92,3 +92,15 @@ class EnergyGrowthError(InstabilityError):
         self.since = since
         self.energy = energy
         self.bound = bound
+
+
+class ConsolidationError(InstabilityError):
+    """An experiment's isotropic consolidation did not reach its target stress within
+    its cycle budget (not bad input: the control did not converge).  ``cycles`` is the
+    number of cycles run, ``stresses`` the stresses reached then, ``target`` the target."""
+
+    def __init__(self, message, *, cycles=None, stresses=None, target=None):
+        super().__init__(message)
+        self.cycles = cycles
+        self.stresses = stresses
+        self.target = target

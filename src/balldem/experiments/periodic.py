@@ -48,7 +48,7 @@ from pathlib import Path
 import numpy as np
 
 from balldem import measure
-from balldem.errors import InputError
+from balldem.errors import ConsolidationError, InputError
 from balldem.model.model import Model
 from balldem.theory import hexagonal_discs as hexd
 
@@ -248,7 +248,7 @@ def _consolidate(m, p, log):
         done += chunk
         if m.cell_reached and measure.kinetic_energy(m) < 1e-6 * measure.strain_energy(m):
             return done
-    raise InputError(f"the periodic consolidation did not reach σ = {p.cell_stress} within {p.tolerance:g} in "
+    raise ConsolidationError(f"the periodic consolidation did not reach σ = {p.cell_stress} within {p.tolerance:g} in "
                      f"{p.max_consolidation_cycles} cycles (stress {m.cell.measured_stress().tolist()})")
 
 

@@ -72,7 +72,7 @@ from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
-from balldem.errors import InputError
+from balldem.errors import ConsolidationError, InputError
 
 PACKINGS = ("fcc", "cph", "bcc", "bct", "sc")
 LOADINGS = ("axisymmetric", "plane-strain")
@@ -252,7 +252,7 @@ def build(p: ArrayParameters):
         done += 500
         if m.cell_reached:
             return m, done, cells
-    raise InputError(f"the isotropic consolidation of the {p.packing} array did not reach σ₀ = {s0} within "
+    raise ConsolidationError(f"the isotropic consolidation of the {p.packing} array did not reach σ₀ = {s0} within "
                      f"{p.tolerance:g} in {p.max_consolidation_cycles} cycles")
 
 

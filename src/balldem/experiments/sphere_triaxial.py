@@ -41,7 +41,7 @@ every 1000 cycles, a multiple of the period, it looked stuck at −0.447). N = 5
 (v_max = 0.0067, 0.0095) were below the threshold, N = 9 (0.0123) above.  The gain now
 scales with the platen's contact stiffness, not the height (:func:`servo_velocity`), and
 converges from N = 5 to 13 (4700–10 800 cycles); a consolidation that does not converge
-raises :class:`ConsolidationError` (an :class:`balldem.errors.InstabilityError`) with
+raises :class:`balldem.errors.ConsolidationError` (an :class:`~balldem.errors.InstabilityError`) with
 the platens' stresses reached.
 
 Conventions: σ1 is the Love–Weber stress σ_zz of the sphere–sphere contacts (thesis
@@ -82,7 +82,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from balldem.errors import InputError, InstabilityError
+from balldem.errors import ConsolidationError, InputError
 
 RECORD_DTYPE = np.dtype([("cycle", "i8"), ("axial_strain_pct", "f8"), ("sigma1", "f8"), ("sigma3", "f8"),
                          ("ratio", "f8"), ("platen_ratio", "f8"), ("lw_xx", "f8"), ("lw_yy", "f8"),
@@ -125,19 +125,6 @@ def fcc_sample(n, layers, diameter):
         zs.append(np.full(m * m, diameter + k * h))
         a.append(np.full(m * m, k % 2 == 0))
     return np.concatenate(xs), np.concatenate(ys), np.concatenate(zs), np.concatenate(a)
-
-
-class ConsolidationError(InstabilityError):
-    """The isotropic consolidation's platen servo did not bring both platens to the
-    target stress within its cycle budget (not bad input: the control did not
-    converge).  ``cycles`` is the number of cycles run, ``stresses`` the bottom and top
-    platens' F/A then, ``target`` σ0."""
-
-    def __init__(self, message, *, cycles=None, stresses=None, target=None):
-        super().__init__(message)
-        self.cycles = cycles
-        self.stresses = stresses
-        self.target = target
 
 
 def build_sample(friction=0.3, *, n=5, layers=9, diameter=1.0, density=1.0, stress=1.0, stiffness_ratio=1e4,

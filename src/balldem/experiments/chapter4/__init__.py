@@ -30,6 +30,7 @@ import math
 import time
 from pathlib import Path
 
+from balldem.experiments.chapter4.figures import D23, FIGURES  # noqa: F401  (part of this package's interface)
 from balldem.experiments.chapter4.values import num  # noqa: F401  (part of this package's interface)
 
 #: (packing, loading, dprime) of the strength table (as examples/sphere_arrays_table.py)
@@ -40,8 +41,6 @@ FRICTIONS = (0.0, 0.1, 0.2, 0.3, 0.5)
 QUICK_STRENGTH = [("fcc", "axisymmetric", None), ("fcc", "plane-strain", None), ("bcc", "axisymmetric", None),
                   ("bcc", "plane-strain", None), ("cph", "axisymmetric", None)]
 LOCUS_MU = 0.3
-#: the D′ = 2/3 limit of 4.26 (printed "0.6" in the thesis; spec README)
-D23 = 2.0 / 3.0
 #: (packing, dprime, μ) of the probed loci: μ = 0.3 for figs 4.4 and 4.6 (D′ = 2, 1.5, 1.2, 1, 0.8, 2/3;
 #: balldem.theory.figures_ch4.FIG_4_6_DPRIMES), fcc and bcc at other μ for fig 4.5 (bcc not at μ = 0:
 #: its locus is the point r = 0 and the frictionless array does not hold its shape in consolidation)
@@ -56,16 +55,6 @@ QUICK_LOCI = {("fcc", None, 0.3): (0.0, 30.0, 60.0, 90.0), ("bcc", None, 0.3): (
               ("fcc", None, 0.0): (60.0,), ("bct", D23, 0.3): (90.0, 180.0), ("bct", 0.8, 0.3): (0.0,),
               ("bct", 1.2, 0.3): (100.0,), ("cph", None, 0.3): (0.0, 90.0, 270.0)}
 #: the figures of ch. 4 and the probed loci (packing, dprime, μ) each is compared with
-FIGURES = {
-    "4.4": [("fcc", None, 0.3), ("bcc", None, 0.3), ("bct", D23, 0.3)],
-    "4.5": [("fcc", None, mu) for mu in (0.0, 0.1, 0.3, 0.5)] + [("bcc", None, mu) for mu in (0.1, 0.3, 0.5)],
-    "4.6": [("fcc", None, 0.3), ("bct", 1.5, 0.3), ("bct", 1.2, 0.3), ("bcc", None, 0.3), ("bct", 0.8, 0.3),
-            ("bct", D23, 0.3)],
-    "4.9": [("fcc", None, 0.3)],
-    "4.10": [("fcc", None, 0.3), ("bcc", None, 0.3), ("bct", D23, 0.3)],
-    # not a figure of the thesis: the close-packed hexagonal array, no locus in ch. 4 (only Dantu's 3.30 on ω = 0)
-    "cph": [("cph", None, 0.3)],
-}
 
 
 def _probe_rate_check(packing, dprime, mu, a, quick):

@@ -414,7 +414,7 @@ def figure_4_10_part(results, keys, out):
 
 def figures_part(results, out):
     """The per-figure comparisons (chapter4.FIGURES)."""
-    from balldem.experiments.chapter4 import FIGURES
+    from balldem.experiments.chapter4.figures import FIGURES
 
     parts = []
     titles = {"4.4": "Fig 4.4: the loci of D′ = 1 (bcc) and the limits D′ = 2 (fcc) and 2/3, μ = 0.3",
