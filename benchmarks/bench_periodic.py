@@ -6,7 +6,7 @@ holding the isotropic stress of the packing), timed in the same process, alterna
 three runs of at least ``--seconds`` each.  The target: the periodic cell costs at most 10 %
 more per disc-step.
 
-Usage:  python benchmarks/bench_periodic.py [--sizes 100000] [--threads 1 2] [--seconds 1.0] [--json FILE]
+Usage:  python benchmarks/bench_periodic.py [--sizes 100000] [--threads 1 2] [--seconds 1.0] [--damping rayleigh|local] [--json FILE]
 """
 
 from __future__ import annotations
@@ -58,6 +58,10 @@ def main(argv=None):
     p.add_argument("--sizes", type=int, nargs="+", default=[100_000])
     p.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     p.add_argument("--seconds", type=float, default=1.0)
+    p.add_argument("--damping", choices=("rayleigh", "local"), default="rayleigh",
+                   help="rayleigh: the static benchmark's DAMPING 0.5 0.5 0 1 (contact dashpots: the cell's "
+                        "stress is summed pair by pair); local: local damping 0.7 and no Rayleigh damping, as the "
+                        "periodic experiments (no dashpots: the stress is summed by the discs)")
     p.add_argument("--json", help="also write the results to this JSON file")
     args = p.parse_args(argv)
     if any(n < 100 for n in args.sizes) or any(t < 1 for t in args.threads) or not args.seconds > 0:
@@ -68,6 +72,10 @@ def main(argv=None):
     for n in args.sizes:
         for t in args.threads:
             box, cell = build_box(n, t), build_cell(n, t)
+            if args.damping == "local":
+                for m in (box, cell):
+                    m.set_damping(0.0, 0.0, 0, 0)
+                    m.set_local_damping(0.7)
             b, c = timed(box, args.seconds), timed(cell, args.seconds)
             b2, c2 = timed(box, args.seconds), timed(cell, args.seconds)  # alternately: the best of both rounds
             b = max(b, b2, key=lambda r: r["disc_steps_per_s"])

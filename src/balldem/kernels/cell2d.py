@@ -395,7 +395,8 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, image, rows, pfs, pfn, KN, KS,
     ``VX_TOTAL``, ``VY_TOTAL`` (the motion writes them, :func:`total_velocities` at a
     call's start): equal to Δu + L·d (the fluctuations u and the mean field), but a pair
     inside the cell (k = 0) has no mean-field term, and a row of the half list with no
-    pair across a side (``rows[i]`` = 0, :func:`image_rows`) runs the plain loop of a box.
+    pair across a side (``rows[i]`` = 0, :func:`image_rows`) runs the plain loop of a box
+    (on the steps without pair-by-pair sums: with them, the same loop with the sums).
 
     What it sums into ``csum`` for the cell (the rest of each sum is the motion's,
     :func:`balldem.kernels.cycle2d._motion_range`; the forces on i and j being opposite,
@@ -423,6 +424,7 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, image, rows, pfs, pfn, KN, KS,
     pair_stress = sums & 1
     disc_stress = sums & 4
     stiffness = sums & 2
+    pair_sums = sums & 3
     # read once: the compiler can't tell the force buffer from h and L, and would reload them after each store
     h00 = h[0, 0]
     h01 = h[0, 1]
@@ -447,8 +449,37 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, image, rows, pfs, pfn, KN, KS,
         fxi = 0.0
         fyi = 0.0
         mi = 0.0
-        if rows[i] == 0:
-            # the row inside the cell: the box's loop (with the cell's sums on their steps)
+        if rows[i] == 0 and pair_sums == 0:
+            # the row inside the cell on a step without pair sums: the box's loop (the branches of the sums
+            # below, never taken here, would cost a twentieth of the pass)
+            for k in range(k0, k1):
+                j = pj[k]
+                if j < 0:  # (never: it tells the compiler that j indexes from the front)
+                    continue
+                dx = D[X, j] - xi
+                dy = D[Y, j] - yi
+                rj = D[RADIUS, j]
+                rs = ri + rj
+                d2 = dx * dx + dy * dy
+                if d2 >= rs * rs:
+                    pfs[k] = 0.0
+                    pfn[k] = 0.0
+                    continue
+                nx, ny, u, kn, ks, fn, fs, fx, fy, fst, ai, aj, de_fric, de_damp = pair_contact(
+                    k, j, d2, dx, dy, rs, ri, rj, wi, ti, D[VX_TOTAL, j] - vxi, D[VY_TOTAL, j] - vyi, D, dtype,
+                    pfs, pfn, KN, KS, MU, COH, dt, beta, track_energy)
+                e_fric += de_fric
+                e_damp += de_damp
+                if u > overlap_limit * min(ri, rj):
+                    bad[0] = k + 1
+                out[0, j] += fx
+                out[1, j] += fy
+                out[2, j] -= aj * fst
+                fxi -= fx
+                fyi -= fy
+                mi -= ai * fst
+        elif rows[i] == 0:
+            # the row inside the cell on a step with pair sums
             for k in range(k0, k1):
                 j = pj[k]
                 if j < 0:  # (never: it tells the compiler that j indexes from the front)
