@@ -56,8 +56,9 @@ def _cell_grid(n, D, skin):
 
 @njit(cache=True)
 def bin_order(cell_of, ncells):
-    """Counting sort of the discs by grid bin: (start of each bin's run, with the
-    total at the end, and the discs in bin order, stable within a bin)."""
+    """Counting sort of the discs (or spheres: :mod:`balldem.spheres.neighbours`) by grid
+    bin: (start of each bin's run, with the total at the end, and the bodies in bin order,
+    stable within a bin)."""
     n = cell_of.shape[0]
     counts = np.zeros(ncells + 1, np.int64)
     for i in range(n):

@@ -32,7 +32,8 @@ import numpy as np
 from numba import njit
 
 from balldem.spheres.layout import NPAIR, RADIUS, X, X_REF, Y, Y_REF, Z, Z_REF
-from balldem.spheres.neighbours import carry_pair_records
+from balldem.kernels.neighbours2d import bin_order
+from balldem.spheres.neighbours import carry_pair_records, sort_row
 
 #: the component modes of the mixed control
 STRAIN_RATE, STRESS = 0, 1
@@ -174,16 +175,7 @@ def _scan(n, D, h, S, skin, nb, cell_of, cell_start, order, start, pj, img, fill
                                 img[m] = 9 * (int(k1) + 1) + 3 * (int(k2) + 1) + (int(k3) + 1)
                             m += 1
         if fill:
-            for p in range(start[i] + 1, m):
-                v = pj[p]
-                w = img[p]
-                r = p - 1
-                while r >= start[i] and pj[r] > v:
-                    pj[r + 1] = pj[r]
-                    img[r + 1] = img[r]
-                    r -= 1
-                pj[r + 1] = v
-                img[r + 1] = w
+            sort_row(pj, img, start[i], m)
         else:
             start[i + 1] = m
 
@@ -213,7 +205,6 @@ def build_cell_pairs(n, D, h, skin, old_start, old_pj, old_P):
         size *= 1.5
     ncell = nb[0] * nb[1] * nb[2]
     cell_of = np.empty(n, np.int64)
-    counts = np.zeros(ncell + 1, np.int64)
     for i in range(n):
         c = 0
         for a in range(3):
@@ -221,15 +212,7 @@ def build_cell_pairs(n, D, h, skin, old_start, old_pj, old_P):
             k = min(max(k, 0), nb[a] - 1)
             c = c * nb[a] + k
         cell_of[i] = c
-        counts[c + 1] += 1
-    for c in range(ncell):
-        counts[c + 1] += counts[c]
-    fill = counts[:-1].copy()
-    order = np.empty(n, np.int32)
-    for i in range(n):
-        c = cell_of[i]
-        order[fill[c]] = i
-        fill[c] += 1
+    counts, order = bin_order(cell_of, ncell)
     start = np.zeros(n + 1, np.int64)
     pj = np.empty(0, np.int32)
     img = np.empty(0, np.int8)

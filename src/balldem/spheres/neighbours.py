@@ -20,6 +20,8 @@ has moved far enough for a pair not listed to come into contact; the 3-D sibling
 import numpy as np
 from numba import njit
 
+from balldem.kernels.neighbours2d import bin_order
+
 from balldem.spheres.layout import (
     NO_SHIFT, NPAIR, RADIUS, W_NX, W_NY, W_NZ, W_PX, W_PX_REF, W_PY, W_PY_REF, W_PZ, W_PZ_REF, X, X_REF, Y, Y_REF,
     Z, Z_REF,
@@ -89,7 +91,6 @@ def _grid(n, D, skin, lengths):
         cs *= 1.5
     ncell = nc[0] * nc[1] * nc[2]
     cell_of = np.empty(n, np.int64)
-    counts = np.zeros(ncell + 1, np.int64)
     for i in range(n):
         c = 0
         for a in range(3):
@@ -97,15 +98,7 @@ def _grid(n, D, skin, lengths):
             k = min(max(k, 0), nc[a] - 1)
             c = c * nc[a] + k
         cell_of[i] = c
-        counts[c + 1] += 1
-    for c in range(ncell):
-        counts[c + 1] += counts[c]
-    fill = counts[:-1].copy()
-    order = np.empty(n, np.int32)
-    for i in range(n):
-        c = cell_of[i]
-        order[fill[c]] = i
-        fill[c] += 1
+    counts, order = bin_order(cell_of, ncell)
     return cell_of, counts, order, nc
 
 
@@ -195,19 +188,26 @@ def _scan(n, D, skin, lengths, cell_of, cell_start, order, nc, start, pj, img, f
                                 img[m] = 9 * (sx + 1) + 3 * (sy + 1) + (sz + 1)
                             m += 1
         if fill:
-            # insertion sort of the (short) row by j, for the merge with the old list
-            for p in range(start[i] + 1, m):
-                v = pj[p]
-                w = img[p]
-                r = p - 1
-                while r >= start[i] and pj[r] > v:
-                    pj[r + 1] = pj[r]
-                    img[r + 1] = img[r]
-                    r -= 1
-                pj[r + 1] = v
-                img[r + 1] = w
+            sort_row(pj, img, start[i], m)
         else:
             start[i + 1] = m
+
+
+@njit(cache=True, inline="always")
+def sort_row(pj, img, a, b):
+    """Insertion sort of one (short) row pj[a:b] of the neighbour list by j, the image
+    codes moving with it: the rows are sorted for the merge with the old list
+    (:func:`carry_pair_records`)."""
+    for p in range(a + 1, b):
+        v = pj[p]
+        w = img[p]
+        r = p - 1
+        while r >= a and pj[r] > v:
+            pj[r + 1] = pj[r]
+            img[r + 1] = img[r]
+            r -= 1
+        pj[r + 1] = v
+        img[r + 1] = w
 
 
 @njit(cache=True)
