@@ -31,8 +31,8 @@ component (xx, yy, zz, xy, xz, yz).
 import numpy as np
 from numba import njit
 
-from balldem.spheres.layout import NPAIR, RADIUS, X, X_REF, Y, Y_REF, Z, Z_REF
 from balldem.kernels.neighbours2d import bin_order
+from balldem.spheres.layout import NPAIR, RADIUS, X, X_REF, Y, Y_REF, Z, Z_REF
 from balldem.spheres.neighbours import carry_pair_records, sort_row
 
 #: the component modes of the mixed control
