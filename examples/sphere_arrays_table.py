@@ -16,6 +16,7 @@ import sys
 import time
 from pathlib import Path
 
+from balldem.experiments.chapter4 import mechanism_note
 from balldem.experiments.sphere_arrays import strength
 
 SERIES = [("fcc", "axisymmetric", None), ("fcc", "plane-strain", None), ("bcc", "axisymmetric", None),
@@ -38,22 +39,7 @@ def run(quick=False):
             r = strength(packing, loading, friction=mu, dprime=dprime, rate_check=True)
             th, me = r.theory, r.mechanism
             name = packing + (f" D′={dprime:g}" if dprime else "")
-            note = []
-            if th["peak_is_last_record"]:
-                note.append("no peak to 0.5 %: rises elastically")
-            if me.get("shape_held_in_consolidation") is False:
-                note.append("array changed shape in consolidation")
-            if me["max_shear_over_s0"] > 0.01:
-                note.append(f"shear stress up to {me['max_shear_over_s0']:.2f} σ₀")
-            if me["lateral_contacts_before"] and not me["lateral_contacts_after_peak"]:
-                note.append("lateral contacts open")
-            elif me["lateral_contacts_before"]:
-                note.append(f"lateral {me['lateral_contacts_before']}→{me['lateral_contacts_after_peak']}")
-            if mu > 0 and math.isfinite(me["inclined_sliding_after_peak"]):
-                note.append(f"inclined sliding {me['inclined_sliding_after_peak']:.2f}")
-            spin = me["spin_at_peak_times_d_over_rate"]
-            if spin > 0.01:
-                note.append(f"spheres spin (ωD/ε̇ = {spin:.2g})")
+            note = [mechanism_note(r)]  # the series report's own naming of the mechanism
             if math.isfinite(th["difference_from_corrected"]) and abs(th["difference_from_corrected"]) > 0.01:
                 held = strength(packing, loading, friction=mu, dprime=dprime, rate_check=False, fix_spin=True)
                 note.append(f"spins held: {held.peak_stress_ratio:.4f} ({100 * held.theory['difference_from_corrected']:+.2f} % "
@@ -73,7 +59,7 @@ def run(quick=False):
                    "at_strain_pct": r.peak_axial_strain_pct, "theory": th["exact"], "theory_name": th["exact_name"],
                    "diff_raw": th["difference_from_exact"], "corrected": th["corrected"],
                    "diff_corrected": th["difference_from_corrected"], "half_rate": r.rate_check["relative_change"],
-                   "flow": flow, "others": others, "note": "; ".join(note), "seconds": time.perf_counter() - t0}
+                   "flow": flow, "others": others, "note": "; ".join(n for n in note if n), "seconds": time.perf_counter() - t0}
             rows.append(row)
             print(json.dumps(row, ensure_ascii=False), flush=True)
     return rows
