@@ -116,14 +116,15 @@ def coulomb(fx, fy, fz, fmax, ks, vtx, vty, vtz, beta, track_energy):
 PB = 64
 # the rows' offsets in ``W`` (row × PB), unsigned, as every index of the kernels: numba then
 # indexes without the negative-index wraparound (a compare and a select per load or store)
-_ROWS = [np.uint64(k * PB) for k in range(37)]
+_ROWS = [np.uint64(k * PB) for k in range(40)]
 (Q_DX, Q_DY, Q_DZ, Q_RI, Q_RJ, Q_KN, Q_KS, Q_MU, Q_COH, Q_DVX, Q_DVY, Q_DVZ, Q_WIX, Q_WIY, Q_WIZ,
  Q_WJX, Q_WJY, Q_WJZ, Q_FSX, Q_FSY, Q_FSZ) = _ROWS[:21]
 # the law's results (the stored shear force over its input)
 (Q_FX, Q_FY, Q_FZ, Q_QX, Q_QY, Q_QZ, Q_AI, Q_AJ, Q_FN, Q_OV, Q_EF, Q_ED, Q_ET) = _ROWS[21:34]
-# the unit normal, for the deforming cell's sums (:func:`cell_pairs_blocked`)
-(Q_NX, Q_NY, Q_NZ) = _ROWS[34:37]
-NQ = 37
+# the unit normal (the deforming cell's sums, :func:`cell_pairs_blocked`, and the Coulomb pass), and for
+# the Coulomb pass the trial shear force's square, the limit and the total normal force
+(Q_NX, Q_NY, Q_NZ, Q_F2, Q_FMAX, Q_FNT) = _ROWS[34:40]
+NQ = 40
 # after the rows, the cell's NSUMS sums (:mod:`balldem.spheres.cellkernels`) as they are summed
 Q_SUMS = np.uint64(NQ * PB)
 NSUMS_W = 15
@@ -132,15 +133,21 @@ U1 = np.uint64(1)
 
 
 @njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
-def _block_law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0, r0, store_normal=False,
-               dashpots=True):
+def _block_law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0, r0, dashpots=True):
     """The contact law (module docstring) of the nq pairs gathered in ``W``; ``uniform``:
     every pair has the materials kn0, ks0, mu0, coh0 and both spheres the radius r0 (one
     type: a type has one radius), not gathered; the gather then keeps ω_i + ω_j in the
     rows of ω_j, and the lever arms being equal, a (ω_i + ω_j) stands for a_i ω_i + a_j ω_j
-    (the same to rounding) and a_j is not stored; ``store_normal``: the unit normals kept
-    for the cell's sums; ``dashpots`` false (β = 0): the dashpot terms left out, the same
-    numbers (x − 0·y is x), used on the path without energy tracking."""
+    (the same to rounding) and a_j is not stored; ``dashpots`` false (β = 0): the dashpot
+    terms left out, the same numbers (x − 0·y is x), used on the path without energy tracking.
+
+    The block is taken as sticking in one loop without branches (SIMD); the pairs beyond
+    the Coulomb limit are then taken again, one by one, by :func:`_block_slip` (only in
+    blocks that have one): the square root and the division of the limit are not paid on
+    the lanes of the pairs that stick, and every number is that of one pass with the limit
+    inside (x·1 is x, and a pair that slides has no shear dashpot, so its values are
+    recomputed from the trial force alone)."""
+    slips = 0
     for q in range(nq):
         dx = W[Q_DX + q]
         dy = W[Q_DY + q]
@@ -207,16 +214,11 @@ def _block_law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, 
                                      nx, ny, nz, vtx, vty, vtz, ks, dt)
         fn = kn * u
         fmax = mu * fn + coh
-        # the Coulomb limit (:func:`coulomb`) without a branch
+        # the Coulomb limit (:func:`coulomb`): here the test alone, the slip in _block_slip
         f2 = fsx * fsx + fsy * fsy + fsz * fsz
-        sliding = f2 > fmax * fmax
-        f = np.sqrt(f2)
-        scale = fmax / f if sliding else 1.0
-        fsx *= scale
-        fsy *= scale
-        fsz *= scale
+        slips += f2 > fmax * fmax
         if dashpots:
-            bk = 0.0 if sliding else beta * ks
+            bk = beta * ks
             ftx = fsx - bk * vtx
             fty = fsy - bk * vty
             ftz = fsz - bk * vtz
@@ -241,20 +243,61 @@ def _block_law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, 
             W[Q_AJ + q] = aj
         W[Q_OV + q] = u - overlap_limit * min(ri, rj)
         if track_energy:
-            W[Q_EF + q] = fmax * (f - fmax) / ks if sliding else 0.0
+            W[Q_EF + q] = 0.0
             W[Q_ED + q] = beta * kn * vn * vn * dt
-            W[Q_ET + q] = 0.0 if sliding else beta * ks * (vtx * vtx + vty * vty + vtz * vtz) * dt
-        if store_normal:
-            W[Q_NX + q] = nx
-            W[Q_NY + q] = ny
-            W[Q_NZ + q] = nz
+            W[Q_ET + q] = beta * ks * (vtx * vtx + vty * vty + vtz * vtz) * dt
+        W[Q_NX + q] = nx
+        W[Q_NY + q] = ny
+        W[Q_NZ + q] = nz
+        W[Q_F2 + q] = f2
+        W[Q_FMAX + q] = fmax
+        W[Q_FNT + q] = fnt
+    if slips > 0:
+        _block_slip(W, nq, track_energy, uniform, ks0)
+
+
+@njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+def _block_slip(W, nq, track_energy, uniform, ks0):
+    """The pairs of the block beyond the Coulomb limit (thesis 6.3.2; :func:`coulomb`),
+    ‖F_s‖ > μ F_n + c: the trial shear force scaled back onto the limit, no shear dashpot
+    (thesis 8.1.1), the total force and its moment arm recomputed, and the friction
+    dissipation fmax (‖F_trial‖ − fmax)/k_s of the step."""
+    for q in range(nq):
+        f2 = W[Q_F2 + q]
+        fmax = W[Q_FMAX + q]
+        if not f2 > fmax * fmax:
+            continue
+        f = np.sqrt(f2)
+        scale = fmax / f
+        fsx = W[Q_FSX + q] * scale
+        fsy = W[Q_FSY + q] * scale
+        fsz = W[Q_FSZ + q] * scale
+        nx = W[Q_NX + q]
+        ny = W[Q_NY + q]
+        nz = W[Q_NZ + q]
+        fnt = W[Q_FNT + q]
+        W[Q_FSX + q] = fsx
+        W[Q_FSY + q] = fsy
+        W[Q_FSZ + q] = fsz
+        W[Q_FX + q] = fnt * nx + fsx
+        W[Q_FY + q] = fnt * ny + fsy
+        W[Q_FZ + q] = fnt * nz + fsz
+        W[Q_QX + q] = ny * fsz - nz * fsy
+        W[Q_QY + q] = nz * fsx - nx * fsz
+        W[Q_QZ + q] = nx * fsy - ny * fsx
+        if track_energy:
+            ks = ks0 if uniform else W[Q_KS + q]
+            W[Q_EF + q] = fmax * (f - fmax) / ks
+            W[Q_ET + q] = 0.0
 
 
 @njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def _block_scatter(W, WK, nq, start, pj, P, out, bad, track_energy, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric,
-                   e_damp, sums=0, uniform=True, kn0=0.0, ks0=0.0):
+                   e_damp, store, sums=0, uniform=True, kn0=0.0, ks0=0.0):
     """Sums the forces of the nq pairs of the block into ``out`` in the list's order: on j
     as each pair comes, on i (``row``, its sums carried in fxi … mzi) when its row ends;
+    the shear forces stored in the list's record every step (the contact's history), the
+    normal force (an output: no step reads it) when ``store``, the call's last step;
     ``sums`` ≥ 1: the deforming cell's sums too, in the list's order (those of
     :func:`cell_pairs_blocked`, kept in ``W`` after its rows).
     Every index is unsigned (no wraparound code); ``row_end`` is the end of row's pairs."""
@@ -284,7 +327,8 @@ def _block_scatter(W, WK, nq, start, pj, P, out, bad, track_energy, row, fxi, fy
         P[P_FSX, k] = W[Q_FSX + q]
         P[P_FSY, k] = W[Q_FSY + q]
         P[P_FSZ, k] = W[Q_FSZ + q]
-        P[P_FN, k] = W[Q_FN + q]
+        if store:
+            P[P_FN, k] = W[Q_FN + q]
         if track_energy:
             e_fric += W[Q_EF + q]
             e_damp += W[Q_ED + q]
@@ -356,47 +400,43 @@ def _block_scatter(W, WK, nq, start, pj, P, out, bad, track_energy, row, fxi, fy
     return row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp
 
 
-@njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
-def _block(W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0, r0, row,
-           fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp):
-    """The law of a gathered block (:func:`_block_law`, a variant for each flag) and its scatter."""
+@njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+def _law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0, r0):
+    """:func:`_block_law` of a gathered block, compiled for each case of its flags."""
     if uniform:
         if track_energy:
             _block_law(W, nq, dt, beta, overlap_limit, True, True, kn0, ks0, mu0, coh0, r0)
         elif beta == 0.0:
-            _block_law(W, nq, dt, beta, overlap_limit, False, True, kn0, ks0, mu0, coh0, r0, False, False)
+            _block_law(W, nq, dt, beta, overlap_limit, False, True, kn0, ks0, mu0, coh0, r0, False)
         else:
             _block_law(W, nq, dt, beta, overlap_limit, False, True, kn0, ks0, mu0, coh0, r0)
     elif track_energy:
         _block_law(W, nq, dt, beta, overlap_limit, True, False, kn0, ks0, mu0, coh0, r0)
     else:
         _block_law(W, nq, dt, beta, overlap_limit, False, False, kn0, ks0, mu0, coh0, r0)
+
+
+@njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+def _block(W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0, r0, row,
+           fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp, store):
+    """The law of a gathered block (:func:`_law`) and its scatter."""
+    _law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0, r0)
     return _block_scatter(W, WK, nq, start, pj, P, out, bad, track_energy, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp,
-                          0, uniform)
+                          store, 0, uniform)
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def _block_cell(W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0,
-                r0, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp, sums):
+                r0, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp, store, sums):
     """:func:`_block` in the deforming cell, the cell's sums (``sums`` ≥ 1) with the scatter."""
-    if uniform:
-        if track_energy:
-            _block_law(W, nq, dt, beta, overlap_limit, True, True, kn0, ks0, mu0, coh0, r0, True)
-        elif beta == 0.0:
-            _block_law(W, nq, dt, beta, overlap_limit, False, True, kn0, ks0, mu0, coh0, r0, True, False)
-        else:
-            _block_law(W, nq, dt, beta, overlap_limit, False, True, kn0, ks0, mu0, coh0, r0, True)
-    elif track_energy:
-        _block_law(W, nq, dt, beta, overlap_limit, True, False, kn0, ks0, mu0, coh0, r0, True)
-    else:
-        _block_law(W, nq, dt, beta, overlap_limit, False, False, kn0, ks0, mu0, coh0, r0, True)
+    _law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0, r0)
     return _block_scatter(W, WK, nq, start, pj, P, out, bad, track_energy, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric,
-                          e_damp, sums, uniform, kn0, ks0)
+                          e_damp, store, sums, uniform, kn0, ks0)
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, COH, dt, beta, out, energy,
-                       track_energy, overlap_limit, bad, W, WK):
+                       track_energy, overlap_limit, bad, W, WK, store=True):
     """Forces of the neighbour pairs of spheres i0 ≤ i < i1 (half list, j > i; the image
     of j shifted by ``SHIFT[pimg[k]]`` in a periodic box).  ``bad[0]`` receives 1 + the
     index of a pair whose overlap exceeds ``overlap_limit`` × the smaller radius.
@@ -404,14 +444,16 @@ def sphere_pairs_range(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, 
     The pairs in contact are gathered into the scratch ``W`` (NQ·PB floats) and ``WK``
     (PB pair indices) a block of PB at a time, the law is applied to the block
     in one loop without branches (SIMD) and the results are scattered in the list's
-    order, so that the sums, and the results, are those of one pair after the other."""
+    order, so that the sums, and the results, are those of one pair after the other.
+    ``store`` false: the pairs' normal forces, an output no step reads, are not written
+    (the cycle writes them on a call's last step, :func:`balldem.spheres.cycle.run_cycles`)."""
     _pairs(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, COH, dt, beta, out, energy, track_energy,
-           overlap_limit, bad, W, WK, False, SHIFT, SHIFT[0], 0)
+           overlap_limit, bad, W, WK, False, SHIFT, SHIFT[0], 0, store)
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def cell_pairs_blocked(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, COH, dt, beta, out, energy,
-                       track_energy, overlap_limit, bad, W, WK, L, csum, sums):
+                       track_energy, overlap_limit, bad, W, WK, L, csum, sums, store=True):
     """:func:`sphere_pairs_range` in the deforming periodic cell (:mod:`balldem.spheres.cellkernels`):
     the relative velocity gains the mean field L·d (velocities are fluctuations; also in
     the turn of the normal, d_old = d − (Δu + L·d)Δt).  ``sums`` ≥ 1: ``csum`` receives the
@@ -422,12 +464,12 @@ def cell_pairs_blocked(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, 
     (``cellkernels.cell_pairs_range`` up to commit eb3bbf6), so the same results bit for
     bit (tests/spheres/test_pinned_states.py, the cell under mixed control)."""
     _pairs(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, COH, dt, beta, out, energy, track_energy,
-           overlap_limit, bad, W, WK, True, L, csum, sums)
+           overlap_limit, bad, W, WK, True, L, csum, sums, store)
 
 
 @njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def _pairs(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, COH, dt, beta, out, energy, track_energy,
-           overlap_limit, bad, W, WK, moving, L, csum, sums):
+           overlap_limit, bad, W, WK, moving, L, csum, sums, store):
     """The body of :func:`sphere_pairs_range` (``moving`` false) and of :func:`cell_pairs_blocked`."""
     e_fric = 0.0
     e_damp = 0.0
@@ -505,7 +547,8 @@ def _pairs(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, COH, dt, bet
                 P[P_FSX, k] = 0.0
                 P[P_FSY, k] = 0.0
                 P[P_FSZ, k] = 0.0
-                P[P_FN, k] = 0.0
+                if store:
+                    P[P_FN, k] = 0.0
                 continue
             if not uniform:
                 tj = dtype[j]
@@ -549,21 +592,21 @@ def _pairs(i0, i1, D, dtype, start, pj, pimg, P, SHIFT, KN, KS, MU, COH, dt, bet
                 if moving:
                     row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp = _block_cell(
                         W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0,
-                        coh0, r0, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp, sums)
+                        coh0, r0, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp, store, sums)
                 else:
                     row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp = _block(
                         W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0,
-                        coh0, r0, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp)
+                        coh0, r0, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp, store)
                 nq = np.uint64(0)
     if nq > 0:
         if moving:
             row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp = _block_cell(
                 W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0,
-                r0, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp, sums)
+                r0, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp, store, sums)
         else:
             row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp = _block(
                 W, WK, nq, start, pj, P, out, bad, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0,
-                r0, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp)
+                r0, row, fxi, fyi, fzi, mxi, myi, mzi, e_fric, e_damp, store)
     if row < np.uint64(i1):
         out[0, row] += fxi
         out[1, row] += fyi

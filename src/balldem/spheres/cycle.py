@@ -48,7 +48,7 @@ def _damped(f, v, local):
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
-def motion_range(i0, i1, D, fix, F, dt, c1, c2, alpha, local, gx, gy, gz, track_energy, lo, hi, moving, Lc):
+def motion_range(i0, i1, D, fix, F, dt, c1, c2, alpha, local, gx, gy, gz, track_energy, lo, hi, moving, Lc, store=True):
     """Central-difference update of spheres i0 ≤ i < i1 from the sum of the per-chunk
     force buffers ``F`` (zeroed here for the next cycle).  Returns (largest squared
     displacement since the last build, or −1 − i at a non-finite value of sphere i;
@@ -56,7 +56,9 @@ def motion_range(i0, i1, D, fix, F, dt, c1, c2, alpha, local, gx, gy, gz, track_
     In a deforming periodic cell (``moving``) the velocities are fluctuations and the
     spheres also follow the cell's mean field, x ← x + (u + L·x)Δt, their reference
     positions with them (so that the rebuild test sees the fluctuations alone;
-    :mod:`balldem.spheres.cellkernels`)."""
+    :mod:`balldem.spheres.cellkernels`).  ``store``: the force and moment sums written to
+    the spheres' rows FX … MZ (an output no step reads: the cycle asks for them on a
+    call's last step)."""
     nt = F.shape[0]
     dmax = 0.0
     e_glob = 0.0
@@ -82,12 +84,20 @@ def motion_range(i0, i1, D, fix, F, dt, c1, c2, alpha, local, gx, gy, gz, track_
             F[t, 3, i] = 0.0
             F[t, 4, i] = 0.0
             F[t, 5, i] = 0.0
-        D[FX, i] = fx
-        D[FY, i] = fy
-        D[FZ, i] = fz
-        D[MX, i] = mx
-        D[MY, i] = my
-        D[MZ, i] = mz
+        if store:
+            D[FX, i] = fx
+            D[FY, i] = fy
+            D[FZ, i] = fz
+            D[MX, i] = mx
+            D[MY, i] = my
+            D[MZ, i] = mz
+        # the undamped sums, for the local damping's work
+        ufx = fx
+        ufy = fy
+        ufz = fz
+        umx = mx
+        umy = my
+        umz = mz
         im = D[INV_MASS, i]
         ii = D[INV_INERTIA, i]
         vx = D[VX, i]
@@ -169,9 +179,9 @@ def motion_range(i0, i1, D, fix, F, dt, c1, c2, alpha, local, gx, gy, gz, track_
             e_glob += alpha * ((hx * hx + hy * hy + hz * hz) / im + (qx * qx + qy * qy + qz * qz) / ii) * dt
             if local > 0.0:
                 # local damping: α_l abs(F) against the motion, at mid-step (the undamped force, gravity included)
-                e_glob += local * (abs((D[FX, i] + gx / im) * hx) + abs((D[FY, i] + gy / im) * hy)
-                                   + abs((D[FZ, i] + gz / im) * hz) + abs(D[MX, i] * qx) + abs(D[MY, i] * qy)
-                                   + abs(D[MZ, i] * qz)) * dt
+                e_glob += local * (abs((ufx + gx / im) * hx) + abs((ufy + gy / im) * hy)
+                                   + abs((ufz + gz / im) * hz) + abs(umx * qx) + abs(umy * qy)
+                                   + abs(umz * qz)) * dt
     return dmax, e_glob, outside
 
 
@@ -253,6 +263,10 @@ def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work, cell, bo
                         kz = False
                 new_k = kz
         level = 2 if new_k else (1 if sample or (moving and track) else 0)
+        # the outputs no step reads (the pairs' normal forces, the spheres' force sums) on the call's
+        # last step only: what a caller reads after the call is the same, and the other steps save
+        # their stores (an instability's early return leaves those of the call before)
+        store = cyc == ncycles - 1
         for w in range(nwall):
             WL[W_FX, w] = 0.0
             WL[W_FY, w] = 0.0
@@ -263,11 +277,11 @@ def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work, cell, bo
                 cell_pairs_blocked(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.img,
                                    pairs.P, pairs.shift, KN, KS, MU, COH, dt, motion.beta, F[t], energy[t], track,
                                    motion.overlap_limit, bad[t:t + 1], work.W[t], work.WK[t], cell.vel, cell.sums[t],
-                                   level)
+                                   level, store)
             else:
                 sphere_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj,
                                    pairs.img, pairs.P, pairs.shift, KN, KS, MU, COH, dt, motion.beta, F[t],
-                                   energy[t], track, motion.overlap_limit, bad[t:t + 1], work.W[t], work.WK[t])
+                                   energy[t], track, motion.overlap_limit, bad[t:t + 1], work.W[t], work.WK[t], store)
         if walls.sphere.shape[0] > 0:
             sphere_walls(D, dtype, walls.type_index, WL, walls.sphere, walls.wall, walls.P, KN, KS, MU, COH, dt,
                          motion.beta, F[0], energy[0], track, motion.overlap_limit, bad[0:1])
@@ -297,7 +311,7 @@ def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work, cell, bo
             i0 = (t * n) // nt
             i1 = ((t + 1) * n) // nt
             r = motion_range(i0, i1, D, spheres.fix, F, dt, c1, c2, motion.alpha, motion.local_damping,
-                             motion.gx, motion.gy, motion.gz, track, motion.lo, motion.hi, moving, cell.vel)
+                             motion.gx, motion.gy, motion.gz, track, motion.lo, motion.hi, moving, cell.vel, store)
             dmax[t] = r[0]
             eg[t] = r[1]
             outside[t] = r[2]
