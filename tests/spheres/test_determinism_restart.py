@@ -43,6 +43,18 @@ def test_two_runs_are_bit_identical(threads):
     _same(a, b)
 
 
+def test_the_outputs_after_a_call_are_its_last_cycles_however_the_cycles_are_split():
+    # the pairs' normal forces and the spheres' force sums are written on a call's last cycle only
+    # (spheres/cycle.py): one call of 300 cycles and 300 calls of one cycle must read the same
+    a, b = _scene(1), _scene(1)
+    a.cycle(300)
+    for _ in range(300):
+        b.cycle(1)
+    assert a.rebuilds > 2 and a.contact_count()[0] > 20
+    assert np.any(a.spheres["fx"] != 0.0) and np.any(a.contacts["fn"] > 0.0)
+    _same(a, b)
+
+
 def test_restart_continues_bit_identically(tmp_path):
     a = _scene(2)
     a.track_energy = True
