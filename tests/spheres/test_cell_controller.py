@@ -5,6 +5,10 @@ hold (issue 13; :func:`balldem.spheres.cellkernels.cell_control`):
   stress decays per control step by the dominant root of z² − (2 − (1 + γ)g) z + (1 − g),
   the characteristic polynomial of the proportional-integral control in the docstring,
   with one overshoot at most (no sustained oscillation), for real and complex roots;
+  (with ``integral="always"``); under stress alone with the default ("driven") the control
+  is proportional, e₊ = (1 − g) e;
+* an array with a mechanism whose stress ratio its geometry fixes (bct D′ = 1.5, μ = 0)
+  consolidates under stress alone with the default (an integral term would wind up);
 * on a random packing the held stresses stay within the tolerance once reached;
 * a held pair of faces following the dilatancy of a dense packing compressed at a
   prescribed axial rate holds its stress with no steady error, which proportional
@@ -68,7 +72,7 @@ def test_the_lattice_error_decays_at_the_predicted_rate_without_sustained_oscill
     0.9, and for 0.3, whose roots are complex, oscillate no faster than their angle
     with an envelope of their modulus 0.837."""
     m = _lattice()
-    m.set_cell_control(stress={"xx": 2000.0, "yy": 2000.0, "zz": 2000.0}, gain=gain)
+    m.set_cell_control(stress={"xx": 2000.0, "yy": 2000.0, "zz": 2000.0}, gain=gain, integral="always")
     err = []
     for _ in range(200):
         m.cycle(CONTROL_EVERY)
@@ -91,6 +95,50 @@ def test_the_lattice_error_decays_at_the_predicted_rate_without_sustained_oscill
         assert changes <= 1 + err.size * abs(theta) / np.pi
     assert np.all(np.abs(err[150:]) < 1e-3 * 2000.0 * 1e-3)  # far inside the tolerance
     assert m.cell_reached
+
+
+def test_under_stress_alone_the_default_control_is_proportional():
+    """No strain rate prescribed non-zero: the integral term does not act (``integral`` =
+    "driven"), and the lattice's error falls by 1 − g per control step exactly, with no
+    overshoot; the integral terms stay 0."""
+    m = _lattice()
+    assert m.cell.integral == "driven"
+    m.set_cell_control(stress={"xx": 2000.0, "yy": 2000.0, "zz": 2000.0}, gain=0.5)
+    err = []
+    for _ in range(40):
+        m.cycle(CONTROL_EVERY)
+        err.append(np.trace(m.cell.measured_stress()) / 3.0 - 2000.0)
+    err = np.array(err)
+    k = np.arange(2, 25)
+    np.testing.assert_allclose(err[k + 1] / err[k], 0.5, atol=5e-3)
+    assert np.all(np.sign(err[:25]) == np.sign(err[0]))
+    assert not m.cell.integral_rates().any()
+
+
+def test_an_array_with_a_mechanism_consolidates_under_stress_alone():
+    """The body-centred tetragonal array D′ = 1.5 at μ = 0 carries the isotropic stress only
+    after a finite deformation along its mechanism (its stress ratio is fixed by the contact
+    angles until new contacts form); with the default the consolidation reaches σ₀. (With
+    ``integral="always"`` the integral term winds up along the mechanism and the cell ends
+    in a limit cycle at its cap, which the energy guard stops: the reason for the default.)"""
+    from balldem.experiments import sphere_arrays
+
+    p = sphere_arrays.ArrayParameters(packing="bct", dprime=1.5, friction=0.0)
+    m, cycles, _ = sphere_arrays.build(p)
+    assert m.cell_reached
+    s = m.cell.measured_stress().diagonal()
+    np.testing.assert_allclose(s, 100.0, rtol=2e-4)
+
+
+def test_integral_is_a_checked_setting():
+    from balldem.errors import InputError
+
+    m = _lattice()
+    m.set_cell_control(stress={"xx": 900.0}, integral="always")
+    assert m.cell.integral == "always"
+    with pytest.raises(InputError, match="integral"):
+        m.set_cell_control(stress={"xx": 900.0}, integral="sometimes")
+    assert m.cell.integral == "always"
 
 
 def test_a_random_packing_holds_all_six_components_within_the_tolerance(dense_packing):

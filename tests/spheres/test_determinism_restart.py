@@ -158,10 +158,13 @@ def test_a_cell_checkpoint_without_the_integral_terms_loads_with_them_at_zero(tm
     files["a_cell_status"] = files["a_cell_status"][:NSTATUS_V1]
     header = json.loads(files["header"].tobytes().decode())
     del header["model"]["cell"]["integral_gain"]
+    del header["model"]["cell"]["integral"]
     files["header"] = np.frombuffer(json.dumps(header).encode(), dtype=np.uint8)
     np.savez(tmp_path / "old.npz", **files)
     old = Model.load(tmp_path / "old.npz")
     assert old.cell.status.shape == (NSTATUS,)
     np.testing.assert_array_equal(old.cell.status[:NSTATUS_V1], m.cell.status[:NSTATUS_V1])
     assert not old.cell.status[C_I0:].any() and old.cell.integral_gain == m.cell.integral_gain
+    assert m.cell.integral == "driven" and old.cell.integral == "always"  # as such files were written
+    assert Model.load(tmp_path / "new.npz").cell.integral == "driven"
     old.cycle(100)  # and runs

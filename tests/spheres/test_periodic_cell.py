@@ -107,7 +107,10 @@ def test_a_sheared_cell_keeps_the_balance_and_its_contacts_through_slanted_image
     sp = m.spheres
     d = np.sqrt(c["dx"] ** 2 + c["dy"] ** 2 + c["dz"] ** 2)
     r = sp["radius"]
-    assert np.all(d <= (r[c["sphere1"] - 1] + r[c["sphere2"] - 1]) * (1 + 1e-12))
+    # the forces are the last contact pass's and the branches the positions after its motion: a
+    # pair may have parted since by at most one step's relative displacement (about 2 v Δt)
+    step = 2.0 * max(np.abs(sp[v]).max() for v in ("vx", "vy", "vz")) * m.timestep * np.sqrt(3.0)
+    assert np.all(d <= r[c["sphere1"] - 1] + r[c["sphere2"] - 1] + step)
     direct = np.sqrt(sum((sp[a][c["sphere2"] - 1] - sp[a][c["sphere1"] - 1]) ** 2 for a in "xyz"))
     assert np.sum(direct > d + 1.0) > 10  # contacts across the faces, slanted ones among them
     # the images of those across the slanted faces carry the shear of h: their branch differs

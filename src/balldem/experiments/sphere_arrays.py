@@ -245,11 +245,10 @@ def build(p: ArrayParameters):
     m.fraction = p.fraction
     m.set_local_damping(p.local_damping)
     s0 = p.cell_stress
-    # proportional control alone: an isotropic consolidation needs no steady rate, and where the
-    # array has a mechanism (bct D' = 1.5 at mu = 0, 0.1) the integral term winds up and holds the
-    # cell in a limit cycle at its cap (docs/experiments/chapter4.md); the loading restores it
-    m.set_cell_control(stress={"xx": s0, "yy": s0, "zz": s0}, tolerance=p.tolerance, window=p.window,
-                       integral_gain=0.0)
+    # under stress alone the cell's control is proportional (SphereCell.integral = "driven"): an
+    # isotropic consolidation needs no steady rate, and where the array has a mechanism (bct
+    # D' = 1.5 at mu = 0, 0.1) an integral term would wind up (balldem.spheres.cell)
+    m.set_cell_control(stress={"xx": s0, "yy": s0, "zz": s0}, tolerance=p.tolerance, window=p.window)
     done = 0
     while done < p.max_consolidation_cycles:
         m.cycle(500)

@@ -22,7 +22,9 @@ each of xx, yy, zz, xy, xz, yz either has its strain rate prescribed or holds a 
   L_c = g·(σ_c − σ*_c)/(K_c M Δt) + i_c, abs(L_c) at most the cap, K_c the affine
   stiffness of the contacts for that component, i_c an integral term
   (:attr:`SphereCell.integral_gain`, default 0.1, of the proportional term added up per
-  control step, bounded by the cap), and acts until the next
+  control step, bounded by the cap; by default, :attr:`SphereCell.integral` = "driven",
+  only while some component's strain rate is prescribed non-zero, see below), and acts
+  until the next
   (:func:`balldem.spheres.cellkernels.cell_control`, which gives the stability
   argument); the gain g (``gain``, default 0.5) is below 1;
 * the cap (``max_strain_rate``, 1/time): by default the rate at which opposite faces
@@ -32,6 +34,17 @@ each of xx, yy, zz, xy, xz, yz either has its strain rate prescribed or holds a 
 * **reached**: every held component within ``tolerance`` × the largest target
   magnitude (or × ``stress_scale`` when given) for ``window`` consecutive cycles
   (defaults 10⁻³ and 100), judged on the control steps.
+
+**When the integral term acts** (:attr:`SphereCell.integral`): under a driven loading,
+some strain rate prescribed non-zero, the held faces must move at a steady rate (following
+the dilatancy of the prescribed one), which proportional control makes only with a steady
+error; the integral term makes it without. Under stress alone (every prescribed rate 0, an
+isotropic consolidation) the target is a state of rest, which needs no steady rate, and the
+default ("driven") controls proportionally: where the array has a mechanism whose stress
+ratio its geometry fixes (the body-centred tetragonal D′ = 1.5 at μ = 0), the error cannot
+fall, and an integral term would wind up until the cell runs at its cap in a limit cycle.
+"always" keeps the integral term under stress alone too (a packing that creeps under a held
+stress).
 
 The integral terms are kept when :meth:`SphereCell.set_control` is called again for a
 component held before and after (an experiment that moves its targets every few cycles
@@ -56,6 +69,8 @@ from balldem.spheres.cellkernels import (
     STRAIN_RATE, STRESS, face_widths, update_shift,
 )
 
+#: when the integral term acts (:attr:`SphereCell.integral`)
+INTEGRAL_MODES = ("driven", "always")
 #: the default cap: opposite faces approach by this fraction of the smallest radius per step
 CAP_PER_STEP = 1e-3
 #: ... or this many times the largest prescribed strain rate, whichever is more
@@ -99,6 +114,8 @@ class SphereCell:
         #: the integral term of the held components, this fraction of the proportional
         #: term added up per control step (0: proportional control alone)
         self.integral_gain = INTEGRAL_GAIN
+        #: when the integral term acts: "driven" (while some strain rate is prescribed non-zero) or "always"
+        self._integral = "driven"
         #: M, the controller's steps: every M cycles (from the model's first), its gain g/(K M Δt);
         #: the default CONTROL_EVERY = 4 sums the stress a quarter as often, 1 follows a sudden
         #: change of stiffness sooner (a lattice's yield at a held mean stress)
@@ -223,6 +240,18 @@ class SphereCell:
             raise InputError(argument="control_every", reason=f"must be a whole number of cycles ≥ 1, got {value!r}")
         self._control_every = int(value)
 
+    @property
+    def integral(self):
+        """When the integral term acts: "driven" (default; while some component's strain rate
+        is prescribed non-zero) or "always" (under stress alone too)."""
+        return self._integral
+
+    @integral.setter
+    def integral(self, value):
+        if value not in INTEGRAL_MODES:
+            raise InputError(argument="integral", reason=f"must be \"driven\" or \"always\", got {value!r}")
+        self._integral = value
+
     def built(self, reach):
         self.h_ref = self.h.copy()
         self.reach = float(reach)
@@ -240,8 +269,10 @@ class SphereCell:
         held = self.mode == STRESS
         scale = self.stress_scale if self.stress_scale is not None else (
             float(np.abs(self.target[held]).max()) if held.any() else 1.0)
+        driven = bool(np.any(self.target[self.mode == STRAIN_RATE] != 0.0))
+        integral_gain = float(self.integral_gain) if driven or self.integral == "always" else 0.0
         return CellKernel(True, self.h, self.vel, self.h_ref, self.mode, self.target, self.gain,
-                          float(self.integral_gain), int(self.control_every), cap, speed, floor, self.tolerance, scale,
+                          integral_gain, int(self.control_every), cap, speed, floor, self.tolerance, scale,
                           self.reach, int(step0),
                           self._sums, self.status, self.shift)
 
@@ -252,7 +283,7 @@ class SphereCell:
                 "cell_status": self.status.copy()}
 
     def state_meta(self):
-        return {"active": self.active, "gain": self.gain, "integral_gain": self.integral_gain,
+        return {"active": self.active, "gain": self.gain, "integral_gain": self.integral_gain, "integral": self.integral,
                 "control_every": self.control_every,
                 "max_strain_rate": self.max_strain_rate,
                 "tolerance": self.tolerance, "window": self.window, "stress_scale": self.stress_scale,
@@ -278,6 +309,11 @@ class SphereCell:
         c.status = status.reshape(NSTATUS)
         c.gain, c.max_strain_rate = float(meta["gain"]), meta["max_strain_rate"]
         c.integral_gain = float(meta.get("integral_gain", INTEGRAL_GAIN))
+        # (a file written before the setting: the integral term acted always)
+        integral = meta.get("integral", "always")
+        if integral not in INTEGRAL_MODES:
+            raise ValueError(f"integral must be one of {INTEGRAL_MODES}, got {integral!r}")
+        c.integral = integral
         c.control_every = int(meta.get("control_every", CONTROL_EVERY))
         c.tolerance, c.window, c.stress_scale = float(meta["tolerance"]), int(meta["window"]), meta["stress_scale"]
         c.reach = float(meta["reach"])

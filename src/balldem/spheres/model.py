@@ -186,14 +186,16 @@ class Model:
 
     # ------------------------------------------------------------------ the periodic cell
     def set_cell_control(self, stress=None, strain_rate=None, gain=0.5, max_strain_rate=None, tolerance=1e-3,
-                         window=100, stress_scale=None, *, control_every=None, integral_gain=None):
+                         window=100, stress_scale=None, *, control_every=None, integral_gain=None, integral=None):
         """The mixed stress/strain-rate control of the periodic cell, component by
         component (:meth:`balldem.spheres.cell.SphereCell.set_control`): ``stress`` and
         ``strain_rate`` map "xx", "yy", "zz", "xy", "xz", "yz" to targets (compression
         positive); a component in neither has strain rate 0.  ``control_every`` (M, cycles
-        between the controller's steps, default 4) and ``integral_gain`` (default 0.1; 0:
-        proportional control) change the controller's settings when given
-        (docs/spheres.md, "The periodic cell").  (The energy guard keeps its
+        between the controller's steps, default 4), ``integral_gain`` (default 0.1; 0:
+        proportional control) and ``integral`` (when the integral term acts: "driven", the
+        default, while some strain rate is prescribed non-zero; "always", under stress alone
+        too) change the controller's settings when given (docs/spheres.md, "The periodic
+        cell"; :mod:`balldem.spheres.cell`).  (The energy guard keeps its
         reference: the control changes no state, and the cell's work is counted step by
         step, :mod:`balldem.spheres.guard`.)"""
         if self.cell.active:
@@ -205,8 +207,12 @@ class Model:
                                  "would hold the spheres up); set it to (0, 0, 0)")
         if integral_gain is not None:
             integral_gain = real("integral_gain", integral_gain, nonnegative=True)
+        if integral is not None and integral not in ("driven", "always"):
+            raise InputError(argument="integral", reason=f"must be \"driven\" or \"always\", got {integral!r}")
         if control_every is not None:
             self.cell.control_every = control_every  # (checked there)
+        if integral is not None:
+            self.cell.integral = integral
         if integral_gain is not None:
             self.cell.integral_gain = integral_gain
         self.cell.set_control(stress=stress, strain_rate=strain_rate, gain=gain, max_strain_rate=max_strain_rate,
