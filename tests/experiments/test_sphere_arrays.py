@@ -8,6 +8,7 @@ strain increment of 4.10) is checked in the record."""
 
 import math
 
+import numpy as np
 import pytest
 
 from balldem.errors import InputError
@@ -40,6 +41,31 @@ def test_fcc_axisymmetric_peak_is_dantu_at_the_deformed_geometry(mu):
     k = int(rec["stress_ratio"].argmax())
     assert math.isclose(rec["sxx"][k], r.parameters["cell_stress"], rel_tol=5e-3)
     assert rec["syy"][k] == pytest.approx(rec["sxx"][k], rel=1e-9)
+
+
+def test_frictionless_bcc_has_no_strength_beyond_the_isotropic_state():
+    """4.25 at μ = 0 for bcc: the locus is the isotropic point, σ1/σ3 = 1. In axisymmetric
+    compression the array then deforms along its mechanism (σxx, σyy lose their stiffness in
+    the xx − yy mode), and at half the rate the cell collapses until it is too thin for the
+    neighbour search. That ends the loading as a result (``mechanism["collapsed"]``), the peak
+    taken while the held stresses were held, not as an error."""
+    from balldem.experiments.chapter4 import mechanism_note
+    from balldem.experiments.sphere_arrays import HELD_TOLERANCE
+
+    r = strength("bcc", "axisymmetric", friction=0.0)
+    assert r.theory["exact"] == pytest.approx(1.0, rel=1e-12)
+    assert r.peak_stress_ratio == pytest.approx(1.0, abs=1e-3)
+    assert r.rate_check["half_rate_peak_stress_ratio"] == pytest.approx(1.0, abs=1e-3)
+    assert r.rate_check["half_rate_collapsed"] and r.rate_check["converged"]
+    assert "collapses" in mechanism_note(r)
+    half = strength("bcc", "axisymmetric", friction=0.0, rate_check=False, strain_rate=0.5 * r.strain_rate)
+    c = half.mechanism["collapsed"]
+    assert c is not None and "collapsed" in c["message"]
+    assert c["control_lost_at_axial_strain_pct"] <= c["axial_strain_pct"]
+    k = int(np.nanargmax(np.where(half.record["axial_strain_pct"] < c["control_lost_at_axial_strain_pct"],
+                                  half.record["principal_ratio"], np.nan)))
+    assert half.peak_stress_ratio == half.record["principal_ratio"][k]
+    assert abs(half.record["sxx"][k] / half.parameters["cell_stress"] - 1.0) <= HELD_TOLERANCE
 
 
 def test_bad_input_is_named():

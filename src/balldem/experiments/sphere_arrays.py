@@ -72,7 +72,7 @@ from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
-from balldem.errors import ConsolidationError, InputError
+from balldem.errors import BoundaryCollapsedError, ConsolidationError, InputError
 
 PACKINGS = ("fcc", "cph", "bcc", "bct", "sc")
 LOADINGS = ("axisymmetric", "plane-strain")
@@ -103,6 +103,8 @@ COLUMNS = {
 }
 RECORD_DTYPE = np.dtype([(name, "i8" if name in ("cycle", "contacts", "lateral_contacts", "sliding") else "f8")
                          for name in COLUMNS])
+#: a collapsing cell's records count while its held stresses are within this fraction of σ₀
+HELD_TOLERANCE = 0.01
 #: halving the rate changes a converged peak by less than this (as chapter 8)
 RATE_TOLERANCE = 0.005
 #: the diameter the array is built with, short of touching by this fraction
@@ -381,7 +383,7 @@ def strength(packing="fcc", loading="axisymmetric", friction=0.3, dprime=None, *
         change = half.peak_stress_ratio / result.peak_stress_ratio - 1.0
         result.rate_check = {"strain_rate": result.strain_rate, "half_rate_peak_stress_ratio": half.peak_stress_ratio,
                              "relative_change": change, "converged": abs(change) < RATE_TOLERANCE,
-                             "tolerance": RATE_TOLERANCE}
+                             "tolerance": RATE_TOLERANCE, "half_rate_collapsed": half.mechanism["collapsed"] is not None}
     return result
 
 
@@ -407,16 +409,36 @@ def _run(p, keep_model):
     rows = [_row(m, 0, h_prev)]
     best = (-np.inf, None)
     done = 0
+    collapsed = None
     while done < total:
         k = min(every, total - done)
-        m.cycle(k)
+        try:
+            m.cycle(k)
+        except BoundaryCollapsedError as exc:
+            # the array deforms without bound at the held stresses (a mechanism with no strength
+            # beyond its yield: frictionless bcc in axisymmetric compression) until the cell is too
+            # thin for the neighbour search: the loading ends there, a result, not a failure
+            collapsed = {"cycle": int(m.cycles), "axial_strain_pct": 100.0 * m.cell_strain()["zz"],
+                         "message": str(exc)}
+            break
         done += k
         rows.append(_row(m, done, h_prev))
         h_prev = m.cell_matrix
         if rows[-1][10] > best[0]:
             best = (rows[-1][10], _cosines(m), _mean_abs_nz(m))
     record = np.array(rows, RECORD_DTYPE)
-    kp = int(np.nanargmax(record["principal_ratio"]))
+    ratio = record["principal_ratio"]
+    if collapsed is not None:
+        # a collapsing cell loses the held stresses before it stops: the peak of the test is that
+        # of the records while they were held (within HELD_TOLERANCE of σ₀)
+        off = np.abs(record["sxx"] - s0) > HELD_TOLERANCE * s0
+        if p.loading == "axisymmetric":
+            off |= np.abs(record["syy"] - s0) > HELD_TOLERANCE * s0
+        lost = int(np.argmax(off)) if off.any() else len(record)
+        collapsed["control_lost_at_axial_strain_pct"] = float(record["axial_strain_pct"][lost]) \
+            if lost < len(record) else None
+        ratio = np.where(np.arange(len(record)) < max(lost, 1), ratio, np.nan)
+    kp = int(np.nanargmax(ratio))
     peak = float(record["principal_ratio"][kp])
     mu = p.friction
     th = theory_values(p.packing, p.loading, mu, p.dprime)
@@ -454,6 +476,7 @@ def _run(p, keep_model):
         "cells": list(cells), "spheres": int(m.n),
         "spin_at_peak_times_d_over_rate": float(record["spin"][kp] * p.diameter / max(rate, 1e-300)),
         "cosines_after_consolidation": {"l": consolidated[0], "m": consolidated[1], "n": consolidated[2]},
+        "collapsed": collapsed,
     }
     if p.packing in ("fcc", "bcc", "bct"):
         from balldem.theory.orthorhombic import bct_cosines

@@ -133,8 +133,16 @@ def mechanism_note(r):
     th, me = r.theory, r.mechanism
     mu = r.parameters["friction"]
     note = []
-    if th["peak_is_last_record"]:
+    collapsed = me.get("collapsed")
+    if collapsed:
+        note.append(f"collapses at the held stresses (no strength beyond σ1/σ3 = {r.peak_stress_ratio:.4g}): the "
+                    f"cell deformed along the mechanism until too thin for the neighbour search, at "
+                    f"{collapsed['axial_strain_pct']:.2f} % axial strain (cycle {collapsed['cycle']})")
+    elif th["peak_is_last_record"]:
         note.append("no peak to 0.5 %: rises elastically (no mechanism)")
+    if (r.rate_check or {}).get("half_rate_collapsed"):
+        note.append("at half the rate the cell collapses along the mechanism (its peak taken while the held "
+                    "stresses were held)")
     if me.get("shape_held_in_consolidation") is False:
         note.append("array changed shape in consolidation")
     if me["max_shear_over_s0"] > 0.01:
@@ -148,7 +156,7 @@ def mechanism_note(r):
     spin = me["spin_at_peak_times_d_over_rate"]
     if spin > 0.01:
         note.append(f"spheres roll (ωD/ε̇ = {spin:.2g}): a rolling–sliding mechanism outside the theory")
-    elif not th["peak_is_last_record"] and math.isfinite(th["exact"]):
+    elif not th["peak_is_last_record"] and not collapsed and math.isfinite(th["exact"]):
         note.append("the theory's sliding mechanism (no rotation)")
     return "; ".join(note)
 
