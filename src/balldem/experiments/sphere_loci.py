@@ -116,7 +116,7 @@ from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
-from balldem.errors import InputError
+from balldem.errors import BoundaryCollapsedError, InputError
 from balldem.experiments import sphere_arrays as sa
 
 #: the unit vectors of the deviatoric plane in (z, y, x), as balldem.theory.orthorhombic.locus
@@ -547,9 +547,7 @@ def _probe(p):
         for _ in range(p.record_every // p.update):
             try:
                 m.cycle(p.update)
-            except InputError as exc:  # the cell became too thin for the neighbour search: a collapse
-                if "periodic" not in str(exc):
-                    raise
+            except BoundaryCollapsedError:  # the cell became too thin for the neighbour search: a collapse
                 collapsed = True
                 break
             done += p.update
