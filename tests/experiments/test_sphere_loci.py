@@ -164,3 +164,13 @@ def test_cph_has_only_dantus_point():
     assert math.isnan(sl.theory_at_ray("cph", 0.3, math.radians(90))["r"])
     r = sl.probe("cph", 0.3, 0.0)
     assert r.peaked and abs(r.theory["difference"]) < 0.01
+
+
+def test_a_probe_whose_cell_collapses_after_the_peak_records_the_peak():
+    """bcc at μ = 0.5 on ω = 0: the peak on the 4.25 ellipse, then the rolling mode and the
+    collapse of the cell (BoundaryCollapsedError), which ends the probe as a result."""
+    from balldem.experiments.sphere_loci import probe
+
+    r = probe("bcc", 0.5, 0.0, None, rate_check=False)
+    assert r.peaked and "collapsed" in r.point["end"]
+    assert abs(r.theory["difference"]) < 1e-3
