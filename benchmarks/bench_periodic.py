@@ -3,10 +3,11 @@ in a box (the static benchmark's scene, `balldem.experiments.benchmark.build`: t
 of discs fixed) and filling a periodic cell (`balldem.Model(..., periodic=True)`, every disc
 free, contacts across the cell's sides, the cell's stress control running every cycle and
 holding the isotropic stress of the packing; ``--cell rest``: no control), timed in the same
-process, alternately, best of three runs of at least ``--seconds`` each.  The target: the
+process, alternately for ``--rounds`` rounds, each code's best run (of three runs of at least
+``--seconds`` a round).  The target: the
 periodic cell costs at most 10 % more per disc-step.
 
-Usage:  python benchmarks/bench_periodic.py [--sizes 100000] [--threads 1 2] [--seconds 1.0]
+Usage:  python benchmarks/bench_periodic.py [--sizes 100000] [--threads 1 2] [--seconds 1.0] [--rounds 4]
         [--damping rayleigh|dashpots|local] [--cell held|rest] [--json FILE]
 """
 
@@ -60,6 +61,9 @@ def main(argv=None):
     p.add_argument("--sizes", type=int, nargs="+", default=[100_000])
     p.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     p.add_argument("--seconds", type=float, default=1.0)
+    p.add_argument("--rounds", type=int, default=4,
+                   help="rounds of box then cell (each the best of three runs of --seconds); the figure is each "
+                        "code's best over the rounds")
     p.add_argument("--damping", choices=("rayleigh", "dashpots", "local"), default="rayleigh",
                    help="rayleigh: the static benchmark's DAMPING 0.5 0.5 0 1 (mass-proportional only: ik = 1 "
                         "turns the contact dashpots off, so the cell's stress is summed by the discs); dashpots: "
@@ -71,8 +75,9 @@ def main(argv=None):
                         "controller timed too); rest: the cell without control, the box's boundary work (none)")
     p.add_argument("--json", help="also write the results to this JSON file")
     args = p.parse_args(argv)
-    if any(n < 100 for n in args.sizes) or any(t < 1 for t in args.threads) or not args.seconds > 0:
-        print("bench_periodic: sizes must be at least 100, threads at least 1, seconds positive", file=sys.stderr)
+    if any(n < 100 for n in args.sizes) or any(t < 1 for t in args.threads) or not args.seconds > 0 or args.rounds < 1:
+        print("bench_periodic: sizes must be at least 100, threads and rounds at least 1, seconds positive",
+              file=sys.stderr)
         return 2
     rows = []
     print(f"{'N':>9} {'threads':>7} {'box':>12} {'periodic':>12} {'cost':>7}")
@@ -88,14 +93,19 @@ def main(argv=None):
                     # stiffness-proportional only, half of critical at the highest frequency 2/Δt₀
                     m.set_damping(0.0, 0.0, 0, 0)
                     m.set_damping(0.5, 1.0 / (math.pi * m.critical_timestep), 1, 0)
-            b, c = timed(box, args.seconds), timed(cell, args.seconds)
-            b2, c2 = timed(box, args.seconds), timed(cell, args.seconds)  # alternately: the best of both rounds
-            b = max(b, b2, key=lambda r: r["disc_steps_per_s"])
-            c = max(c, c2, key=lambda r: r["disc_steps_per_s"])
+            # alternately, round after round: each code's best over every round (the least disturbed
+            # run of each on a shared machine), and the spread of the per-round costs beside it
+            rounds_b, rounds_c = [], []
+            for _ in range(args.rounds):
+                rounds_b.append(timed(box, args.seconds))
+                rounds_c.append(timed(cell, args.seconds))
+            b = max(rounds_b, key=lambda r: r["disc_steps_per_s"])
+            c = max(rounds_c, key=lambda r: r["disc_steps_per_s"])
+            per_round = [rb["disc_steps_per_s"] / rc["disc_steps_per_s"] - 1.0 for rb, rc in zip(rounds_b, rounds_c)]
             cost = b["disc_steps_per_s"] / c["disc_steps_per_s"] - 1.0
-            rows.append({"threads": t, "box": b, "periodic": c, "extra_cost": cost})
+            rows.append({"threads": t, "box": b, "periodic": c, "extra_cost": cost, "extra_cost_per_round": per_round})
             print(f"{c['n']:>9} {t:>7} {b['disc_steps_per_s']:>12.3e} {c['disc_steps_per_s']:>12.3e} "
-                  f"{100 * cost:>+6.1f}%", flush=True)
+                  f"{100 * cost:>+6.1f}%   rounds {' '.join(f'{100 * x:+.1f}' for x in per_round)}", flush=True)
     if args.json:
         with open(args.json, "w") as fh:
             json.dump({"machine": platform.platform(), "python": sys.version.split()[0], "rows": rows}, fh, indent=1)

@@ -128,6 +128,11 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
     p01 = Lp[0, 1]
     p10 = Lp[1, 0]
     p11 = Lp[1, 1]
+    # read once: the compiler can't tell D's stores from Fc, and would reload it for every disc
+    f00 = Fc[0, 0]
+    f01 = Fc[0, 1]
+    f10 = Fc[1, 0]
+    f11 = Fc[1, 1]
     outside = -1
     e_glob = 0.0
     e_app = 0.0
@@ -197,8 +202,8 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
             # the reference position carried by the cell's deformation since the build, F·x_ref
             xr = D[X_REF, i]
             yr = D[Y_REF, i]
-            ddx = x - (Fc[0, 0] * xr + Fc[0, 1] * yr)
-            ddy = y - (Fc[1, 0] * xr + Fc[1, 1] * yr)
+            ddx = x - (f00 * xr + f01 * yr)
+            ddy = y - (f10 * xr + f11 * yr)
         else:
             ddx = x - D[X_REF, i]
             ddy = y - D[Y_REF, i]
