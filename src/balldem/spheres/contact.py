@@ -133,6 +133,18 @@ U1 = np.uint64(1)
 
 
 @njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+def _store_force(W, q, fnt, nx, ny, nz, ftx, fty, ftz):
+    """Pair q's total force on j, F = F_n n + F_t (F_t the shear force with its dashpot), and
+    n × F_t, whose products with the lever arms are the moments (the module docstring)."""
+    W[Q_FX + q] = fnt * nx + ftx
+    W[Q_FY + q] = fnt * ny + fty
+    W[Q_FZ + q] = fnt * nz + ftz
+    W[Q_QX + q] = ny * ftz - nz * fty
+    W[Q_QY + q] = nz * ftx - nx * ftz
+    W[Q_QZ + q] = nx * fty - ny * ftx
+
+
+@njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def _block_law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, mu0, coh0, r0, dashpots=True):
     """The contact law (module docstring) of the nq pairs gathered in ``W``; ``uniform``:
     every pair has the materials kn0, ks0, mu0, coh0 and both spheres the radius r0 (one
@@ -232,12 +244,7 @@ def _block_law(W, nq, dt, beta, overlap_limit, track_energy, uniform, kn0, ks0, 
         W[Q_FSY + q] = fsy
         W[Q_FSZ + q] = fsz
         W[Q_FN + q] = fn
-        W[Q_FX + q] = fnt * nx + ftx
-        W[Q_FY + q] = fnt * ny + fty
-        W[Q_FZ + q] = fnt * nz + ftz
-        W[Q_QX + q] = ny * ftz - nz * fty
-        W[Q_QY + q] = nz * ftx - nx * ftz
-        W[Q_QZ + q] = nx * fty - ny * ftx
+        _store_force(W, q, fnt, nx, ny, nz, ftx, fty, ftz)
         W[Q_AI + q] = ai
         if not uniform:
             W[Q_AJ + q] = aj
@@ -279,12 +286,7 @@ def _block_slip(W, nq, track_energy, uniform, ks0):
         W[Q_FSX + q] = fsx
         W[Q_FSY + q] = fsy
         W[Q_FSZ + q] = fsz
-        W[Q_FX + q] = fnt * nx + fsx
-        W[Q_FY + q] = fnt * ny + fsy
-        W[Q_FZ + q] = fnt * nz + fsz
-        W[Q_QX + q] = ny * fsz - nz * fsy
-        W[Q_QY + q] = nz * fsx - nx * fsz
-        W[Q_QZ + q] = nx * fsy - ny * fsx
+        _store_force(W, q, fnt, nx, ny, nz, fsx, fsy, fsz)
         if track_energy:
             ks = ks0 if uniform else W[Q_KS + q]
             W[Q_EF + q] = fmax * (f - fmax) / ks
