@@ -106,26 +106,49 @@ def lidded_lattice(velocity=-0.5, **kwargs):
     return m
 
 
-def test_a_moving_wall_is_checked_with_energy_tracking_and_named_without():
+def test_a_moving_wall_is_checked_with_energy_tracking_and_without():
     m = lidded_lattice()
     measure.start_energy_tracking(m)
     m.cycle(2000)  # the lid compresses the lattice: its work goes in, no error
     assert m.energy_guard.checks >= 2
-    assert measure.energy_balance(m)["wall_work"] > 10 * m.energy_baseline
-    blind = lidded_lattice()
-    assert "wall 'LID' moves and energy tracking is off" in SphereEnergyGuard.blind(blind)
-    blind.cycle(500)
-    assert blind.energy_guard.checks == 0
+    tracked = measure.energy_balance(m)["wall_work"]
+    assert tracked > 10 * m.energy_baseline
+    # without tracking the compiled loop sums the walls' work for the guard, -F_w.v_w dt every cycle:
+    # the same run checks, and the sum is the tracked account's work (to rounding: other sums, same terms)
+    plain = lidded_lattice()
+    assert SphereEnergyGuard.blind(plain) is None
+    plain.cycle(2000)
+    assert plain.energy_guard.checks >= 2 and not plain.track_energy
 
 
-def test_the_lid_that_creates_energy_is_caught_with_tracking():
+def test_the_walls_work_summed_for_the_guard_is_the_tracked_work():
+    """The guard's sum of −F_w·v_w Δt over the cycles equals the tracked account's Σ f·v_w Δt
+    over the contacts (the same terms summed in another order; tracking changes no number of
+    the run here: no dashpots, no local damping's energy)."""
+    a = lidded_lattice(energy_margin=None)  # (no checks: nothing resets the sum)
+    b = lidded_lattice()
+    measure.start_energy_tracking(b)
+    for m in (a, b):
+        m.cycle(400)  # the lid reaches the lattice
+    a.energy_guard.wall_work[0] = 0.0
+    before = measure.energy_balance(b)["wall_work"]
+    a.cycle(300)
+    b.cycle(300)
+    after = measure.energy_balance(b)["wall_work"]
+    assert after - before > 0
+    assert float(a.energy_guard.wall_work[0]) == pytest.approx(after - before, rel=1e-9)
+
+
+def test_the_lid_that_creates_energy_is_caught_with_and_without_tracking():
     """The same compression at FRACTION 1 (12 contacts a sphere): the integration
     creates energy faster than the lid works."""
-    m = lidded_lattice()
-    measure.start_energy_tracking(m)
-    m.fraction = 1.0
-    with pytest.raises(InstabilityError, match="went unstable"):
-        m.cycle(2000)
+    for track in (True, False):
+        m = lidded_lattice()
+        if track:
+            measure.start_energy_tracking(m)
+        m.fraction = 1.0
+        with pytest.raises(InstabilityError, match="went unstable"):
+            m.cycle(2000)
 
 
 def test_the_boundarys_work_is_estimated_without_tracking():

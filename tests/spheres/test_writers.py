@@ -197,14 +197,15 @@ def test_progress_reports_sphere_steps():
 
 
 def test_a_writer_may_change_the_model_through_the_api():
-    """A writer that stops the lid: the guard takes a new reference (it could not see
-    the moving lid's work untracked; with the lid at rest it checks again)."""
+    """A writer that stops the lid: the guard, which checked while the lid moved, takes a
+    new reference after the change and goes on checking with the lid at rest."""
     m = lidded_gas()
     m.attach(lambda mm: mm.set_wall_velocity("LID", (0, 0, 0)), After(200))
     m.cycle(200)
-    assert m.energy_guard.checks == 0 and m.energy_guard.last is None
+    early = m.energy_guard.checks
+    assert early >= 1 and m.energy_guard.last is None
     m.cycle(1500)
-    assert m.energy_guard.checks >= 2 and m.walls[m.walls["name"] == "LID"]["vz"][0] == 0.0
+    assert m.energy_guard.checks >= early + 2 and m.walls[m.walls["name"] == "LID"]["vz"][0] == 0.0
 
 
 def test_bad_writers_triggers_and_arguments_are_named():

@@ -337,9 +337,12 @@ def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work, cell, bo
             if bad[t] != 0:
                 info[0] = bad[t]
                 return cyc + 1, OVERLAP_TOO_LARGE
-        # 3. walls translate
+        # 3. walls translate (and the work they did on the spheres this cycle, −F_w·v_w Δt from the
+        # reactions on them, goes to the energy guard, tracked or not)
         wmax = 0.0
+        wwork = 0.0
         for w in range(nwall):
+            wwork -= (WL[W_FX, w] * WL[W_VX, w] + WL[W_FY, w] * WL[W_VY, w] + WL[W_FZ, w] * WL[W_VZ, w]) * dt
             WL[W_PX, w] += WL[W_VX, w] * dt
             WL[W_PY, w] += WL[W_VY, w] * dt
             WL[W_PZ, w] += WL[W_VZ, w] * dt
@@ -347,6 +350,7 @@ def run_cycles(ncycles, spheres, pairs, walls, materials, motion, work, cell, bo
             dn = ((WL[W_PX, w] - WL[W_PX_REF, w]) * WL[W_NX, w] + (WL[W_PY, w] - WL[W_PY_REF, w]) * WL[W_NY, w]
                   + (WL[W_PZ, w] - WL[W_PZ_REF, w]) * WL[W_NZ, w])
             wmax = max(wmax, abs(dn))
+        work.wall_work[0] += wwork
         # 4. is the neighbour list still valid for the next cycle?
         dm = np.sqrt(dm)
         if dm > motion.skin:

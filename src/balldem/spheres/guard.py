@@ -18,7 +18,10 @@ work put in is
   half-step velocity of the two checks times the time between them (exact unless a
   sphere's mean velocity between two checks misses its displacement by half a periodic
   length);
-* walls at rest do no work;
+* walls at rest do no work; moving walls' work, without energy tracking, is summed by the
+  compiled loop every cycle from the walls' reactions and velocities, −Σ_w F_w·v_w Δt
+  (:attr:`SphereEnergyGuard.wall_work`; the disc guard's design), the same first-order
+  work as the tracked account's;
 * the walls' and the stress-controlled boundary's work (``E_WALL_WORK``) and the
   deforming cell's (``E_CELL_WORK``) as the compiled loop sums them while
   ``track_energy`` is on (:func:`balldem.spheres.measure.start_energy_tracking`): the
@@ -29,11 +32,8 @@ work put in is
   deforming cell's from the controller's estimate −M Δt V σ:L of its control steps
   (:attr:`balldem.spheres.cell.SphereCell.work_estimate`, the disc guard's estimate).
 
-The compiled sphere loop sums the work of moving walls only while tracking (and
-switching tracking on changes the rounding of the contact pass, so the guard may not do
-it behind the user's back).  So **without energy tracking, while a wall moves, the guard
-does not check** (it cannot tell work from growth); :meth:`SphereEnergyGuard.blind` says
-why.  Tracking on, it checks those runs too.
+(Until 2026-12-16 evening the walls' work was summed only while tracking, and the guard did
+not check a run with a moving wall without it.)
 
 The check fails when ::
 
@@ -59,8 +59,7 @@ What it can catch: energy created by the integration — a step too large for th
 stiffest mode (FRACTION close to 1, a sphere's rotational mode under the translational
 time-step rule, :mod:`balldem.spheres.timestep`), energy injected outside the model's
 accounts — once it exceeds the margin, at most one interval late.  What it cannot:
-an excess below the margin; slow growth by less than the margin per interval; runs
-with moving walls without energy tracking (above); a model that
+an excess below the margin; slow growth by less than the margin per interval; a model that
 goes unstable faster than one interval and is stopped by the overlap, skin or
 finiteness tests first (they raise their own :class:`~balldem.errors.InstabilityError`).
 """
@@ -149,6 +148,9 @@ class SphereEnergyGuard:
         self.last = None
         self.positions = None  # (6, n) centres and velocities by number − 1 at the last check, when loads work
         self.checks = 0
+        #: the work moving walls did on the spheres since the last check or reference, summed by
+        #: the compiled loop every cycle (−Σ_w F_w·v_w Δt; :func:`balldem.spheres.cycle.run_cycles`)
+        self.wall_work = np.zeros(1)
 
     def invalidate(self):
         """The state was changed outside the cycle: take a new reference."""
@@ -165,14 +167,6 @@ class SphereEnergyGuard:
         """Why the guard cannot check now (a sentence), or None when it can."""
         if model.energy_margin is None:
             return "the guard is off (energy_margin=None)"
-        if model.track_energy:
-            return None
-        W = model.walls_table.data
-        moving = np.nonzero(np.any(W[[W_VX, W_VY, W_VZ]] != 0.0, axis=0))[0]
-        if moving.size:
-            return (f"wall {model.walls_table.names[int(moving[0])]!r} moves and energy tracking is off (the compiled "
-                    f"loop sums the walls' work only while tracking: set track_energy = True or call "
-                    f"balldem.spheres.measure.start_energy_tracking)")
         return None
 
     def cycles_to_next(self, model):
@@ -223,6 +217,7 @@ class SphereEnergyGuard:
         if self.last is None and self.blind(model) is None:
             self.last = self._point(model)
             self.last["interval"] = self._first(self.last["interval"])
+            self.wall_work[0] = 0.0
             self.positions = self._positions(model) if self._loads_work(model) else None
 
     def _displacements(self, model, now, elapsed):
@@ -253,7 +248,9 @@ class SphereEnergyGuard:
         now = self._point(model)
         self.checks += 1
         terms = {"gravity and applied forces": 0.0, "walls and boundary (tracked)": 0.0, "cell (tracked)": 0.0,
-                 "boundary (estimated)": 0.0, "cell (estimated)": 0.0}
+                 "walls (summed)": 0.0, "boundary (estimated)": 0.0, "cell (estimated)": 0.0}
+        walls = float(self.wall_work[0])
+        self.wall_work[0] = 0.0
         positions = None
         if self.positions is not None:
             s = model.state
@@ -267,6 +264,7 @@ class SphereEnergyGuard:
             terms["walls and boundary (tracked)"] = now["wall_work"] - last["wall_work"]
             terms["cell (tracked)"] = now["cell_work"] - last["cell_work"]
         else:
+            terms["walls (summed)"] = walls
             if model.boundary is not None:
                 terms["boundary (estimated)"] = (-float(model.boundary.stress) * 0.5
                                                  * (last["height"] + now["height"]) * (now["area"] - last["area"]))
@@ -299,7 +297,8 @@ class SphereEnergyGuard:
     def state(self):
         """(arrays, meta) for a checkpoint: the last check and the positions then."""
         arrays = {} if self.positions is None else {"guard_positions": self.positions.copy()}
-        return arrays, {"last": None if self.last is None else dict(self.last), "checks": self.checks}
+        return arrays, {"last": None if self.last is None else dict(self.last), "checks": self.checks,
+                        "wall_work": float(self.wall_work[0])}
 
     @classmethod
     def from_state(cls, arrays, meta, n):
@@ -307,6 +306,7 @@ class SphereEnergyGuard:
         if meta is None:
             return g
         g.checks = int(meta.get("checks", 0))
+        g.wall_work[0] = float(meta.get("wall_work", 0.0))
         last = meta.get("last")
         if last is not None:
             g.last = dict(last)

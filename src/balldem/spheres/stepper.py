@@ -54,6 +54,7 @@ class WorkKernel(NamedTuple):
     info: np.ndarray  # (2,) status details
     W: np.ndarray  # (chunks, NW) per-chunk scratch of the blocked pair kernel (:mod:`balldem.spheres.contact`)
     WK: np.ndarray  # (chunks, PB) its pair indices (unsigned, as every index of that kernel)
+    wall_work: np.ndarray  # (1,) the moving walls' work on the spheres, for the energy guard (every cycle)
 
 
 def spatial_permutation(D, n):
@@ -158,7 +159,7 @@ class Stepper:
         while done < ncycles:
             if c.stale:
                 self.rebuild()
-            work = WorkKernel(self.F, m.energy_accumulators, m._info, *self.scratch())
+            work = WorkKernel(self.F, m.energy_accumulators, m._info, *self.scratch(), m._guard.wall_work)
             walls = WallKernel(m.walls_table.data, self.wall_types, c.wall_sphere, c.wall_index, c.wall_P)
             cell = m.cell.kernel(m.threads, dt, rmin, m.cycles)
             boundary = m.boundary.kernel() if m.boundary is not None else self._no_boundary
