@@ -278,3 +278,20 @@ def test_set_cell_control_takes_the_controllers_settings():
     assert m.cell.control_every == 2  # nothing changed by a refused call
     with pytest.raises(InputError, match="control_every"):
         m.set_cell_control(stress={"xx": 900.0}, control_every=0)
+
+
+def test_no_integral_term_is_carried_into_a_control_without_it_even_at_the_cap():
+    """After a driven loading has built integral terms, a control under stress alone (the
+    default "driven": proportional) sets them to 0, also when the rate is held at a cap so
+    small that the proportional term saturates against the carried term's direction."""
+    m = _lattice()
+    m.set_cell_control(stress={"xx": 2000.0, "yy": 2000.0}, strain_rate={"zz": 1e-6 / m.timestep})
+    m.cycle(400)
+    carried = m.cell.integral_rates()[:2]
+    assert np.all(carried != 0.0)
+    s = np.diag(m.cell.measured_stress())
+    # targets that make the proportional term push against the carried one, at a tiny cap
+    targets = {c: float(s[k] + np.sign(carried[k]) * 1000.0) for k, c in enumerate(("xx", "yy"))}
+    m.set_cell_control(stress=targets, max_strain_rate=1e-12)
+    m.cycle(CONTROL_EVERY)
+    assert not m.cell.integral_rates().any()

@@ -405,10 +405,12 @@ def _control_step(cell, acc, vol, dt, new_stiffness):
             # the integral term: the rate a steady loading needs, bounded by the cap, and not
             # wound up while the rate is at the cap in the direction it pushes
             # (γ = 0, proportional control, the term is 0: none is carried into a control without it)
-            i0 = st[C_I0 + c]
-            i = min(max(i0 + cell.integral_gain * p, -cap), cap) if cell.integral_gain > 0.0 else 0.0
-            if abs(p + i) > cap and (i - i0) * (p + i) > 0.0:
-                i = i0
+            i = 0.0
+            if cell.integral_gain > 0.0:
+                i0 = st[C_I0 + c]
+                i = min(max(i0 + cell.integral_gain * p, -cap), cap)
+                if abs(p + i) > cap and (i - i0) * (p + i) > 0.0:
+                    i = i0
             st[C_I0 + c] = i
             r = p + i
         else:
