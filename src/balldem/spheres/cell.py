@@ -71,6 +71,15 @@ from balldem.spheres.cellkernels import (
 
 #: when the integral term acts (:attr:`SphereCell.integral`)
 INTEGRAL_MODES = ("driven", "always")
+
+
+def check_integral(value):
+    """``value`` if it is one of :data:`INTEGRAL_MODES`, else an InputError naming it."""
+    if value not in INTEGRAL_MODES:
+        raise InputError(argument="integral", reason=f"must be \"driven\" or \"always\", got {value!r}")
+    return value
+
+
 #: the default cap: opposite faces approach by this fraction of the smallest radius per step
 CAP_PER_STEP = 1e-3
 #: ... or this many times the largest prescribed strain rate, whichever is more
@@ -248,9 +257,7 @@ class SphereCell:
 
     @integral.setter
     def integral(self, value):
-        if value not in INTEGRAL_MODES:
-            raise InputError(argument="integral", reason=f"must be \"driven\" or \"always\", got {value!r}")
-        self._integral = value
+        self._integral = check_integral(value)
 
     def built(self, reach):
         self.h_ref = self.h.copy()
@@ -269,7 +276,7 @@ class SphereCell:
         held = self.mode == STRESS
         scale = self.stress_scale if self.stress_scale is not None else (
             float(np.abs(self.target[held]).max()) if held.any() else 1.0)
-        driven = bool(np.any(self.target[self.mode == STRAIN_RATE] != 0.0))
+        driven = floor > 0.0  # some strain rate prescribed non-zero
         integral_gain = float(self.integral_gain) if driven or self.integral == "always" else 0.0
         return CellKernel(True, self.h, self.vel, self.h_ref, self.mode, self.target, self.gain,
                           integral_gain, int(self.control_every), cap, speed, floor, self.tolerance, scale,

@@ -71,8 +71,8 @@ from numba import njit
 
 from balldem.errors import EnergyGrowthError, RestartError
 from balldem.spheres.layout import (
-    AFX, AFY, AFZ, E_CELL_WORK, E_WALL_WORK, INV_INERTIA, INV_MASS, P_FN, P_FSX, P_FSY, P_FSZ, RADIUS, VX, VY, VZ,
-    W_NX, W_NY, W_NZ, W_PX, W_PY, W_PZ, W_VX, W_VY, W_VZ, WX, WY, WZ, X, Y, Z,
+    AFX, AFY, AFZ, E_CELL_WORK, E_WALL_WORK, INV_INERTIA, INV_MASS, P_FSX, P_FSY, P_FSZ, RADIUS, VX, VY, VZ,
+    W_NX, W_NY, W_NZ, W_PX, W_PY, W_PZ, WX, WY, WZ, X, Y, Z,
 )
 
 

@@ -28,7 +28,7 @@ from balldem.model.progress import Progress
 from balldem.model.triggers import Writers, as_trigger
 from balldem.model.validate import integer, real
 from balldem.spheres import layout as L
-from balldem.spheres.cell import SphereCell
+from balldem.spheres.cell import SphereCell, check_integral
 from balldem.spheres.guard import SphereEnergyGuard
 from balldem.spheres.materials import SphereTypeTable
 from balldem.spheres.neighbours import shift_table
@@ -207,8 +207,8 @@ class Model:
                                  "would hold the spheres up); set it to (0, 0, 0)")
         if integral_gain is not None:
             integral_gain = real("integral_gain", integral_gain, nonnegative=True)
-        if integral is not None and integral not in ("driven", "always"):
-            raise InputError(argument="integral", reason=f"must be \"driven\" or \"always\", got {integral!r}")
+        if integral is not None:
+            check_integral(integral)  # (before any setting changes: a refused call changes nothing)
         if control_every is not None:
             self.cell.control_every = control_every  # (checked there)
         if integral is not None:
