@@ -193,7 +193,7 @@ def test_stress_sums_by_the_discs_equal_the_pair_sums():
     contact pass's two ways of summing the cell's stress (pair by pair, bit 1, and by the
     discs plus the image pairs, bit 4, used without contact dashpots) agree, on a sheared
     cell with pairs across every side."""
-    from balldem.kernels.cell2d import NSUMS, S_XX, S_YY, cell_pairs_range, image_rows, total_velocities
+    from balldem.kernels.cell2d import NSUMS, S_XX, S_YY, cell_pairs_range, image_rows, refresh_total_velocities
 
     m = random_assembly(friction=0.3)
     m.set_cell_control(stress={"xx": 200.0, "yy": 200.0}, strain_rate={"xy": 2e-5 / m.timestep})
@@ -204,7 +204,8 @@ def test_stress_sums_by_the_discs_equal_the_pair_sums():
     T = m._stepper._tables
     grad = np.array([[1e-4, 3e-5], [3e-5, -2e-4]])  # a velocity gradient of the cell
     h = m.cell_matrix
-    total_velocities(n, D, grad)
+    D[L.VX_TOTAL] = np.nan  # every disc's total velocity refilled for this gradient
+    assert refresh_total_velocities(n, D, grad) == n
     rows = image_rows(n, c.start, c.image)
     assert 0 < rows.size < n and np.all(np.diff(rows) > 0)  # some rows, in order
     assert abs(h[0, 1]) > 0.01 * h[1, 1]  # the cell is slanted
@@ -223,16 +224,18 @@ def test_stress_sums_by_the_discs_equal_the_pair_sums():
     np.testing.assert_allclose(by_discs, out[1][1][S_XX:S_YY + 1], rtol=1e-9, atol=1e-9 * np.abs(by_discs).max())
 
 
-def test_a_checkpoint_without_the_total_velocity_rows_continues_exactly(tmp_path):
-    """Files written before the rows VX_TOTAL, VY_TOTAL (17 rows of disc data) still load, and
-    continue as if never stopped: the rows are derived, refilled at every cycle call."""
+def test_a_checkpoint_without_the_total_velocity_rows_continues_to_round_off(tmp_path):
+    """Files written before the rows VX_TOTAL, VY_TOTAL (17 rows of disc data) still load and
+    continue: the total velocities are refilled from the fluctuations, w = u + L·x, which the
+    motion then reads back as u to round-off of |L·x| (since the motion's state in the cell is
+    w, only a file with the rows continues bit for bit: test_reruns_are_bit_identical_and_restart_continues_exactly)."""
     def start():
         m = random_assembly()
         m.set_cell_control(stress={"xx": 100.0, "yy": 100.0}, strain_rate={"xy": 1e-5 / m.timestep})
         return m
 
     whole = start()
-    whole.cycle(3000)
+    whole.cycle(1501)
     half = start()
     half.cycle(1500)
     half.save(tmp_path / "new.npz")
@@ -242,6 +245,57 @@ def test_a_checkpoint_without_the_total_velocity_rows_continues_exactly(tmp_path
     payload["a_discs_D"] = payload["a_discs_D"][:L.NFIELDS_V1]
     np.savez(tmp_path / "old.npz", **payload)
     resumed = balldem.Model.load(tmp_path / "old.npz")
-    resumed.cycle(1500)
-    np.testing.assert_array_equal(resumed.state.discs.D[:, :resumed.n], whole.state.discs.D[:, :whole.n])
+    resumed.cycle(1)
+    a, b = resumed.state.discs.D[:, :resumed.n], whole.state.discs.D[:, :whole.n]
+    lx = np.abs(whole.cell.vel).max() * np.abs(b[[L.X, L.Y]]).max()  # the mean field's largest velocity
+    for row, scale in ((L.X, np.abs(b[L.X]).max()), (L.Y, np.abs(b[L.Y]).max()), (L.VX, lx), (L.VY, lx)):
+        np.testing.assert_allclose(a[row], b[row], rtol=0, atol=1e-13 * scale)
     np.testing.assert_array_equal(resumed.cell_matrix, whole.cell_matrix)
+
+def test_a_velocity_set_between_calls_is_the_next_steps_fluctuation(tmp_path):
+    """In the cell the motion's state is the total velocity w; a fluctuation u set between
+    calls refills w = u + L·x for that disc alone (the others continue bit for bit), and the
+    next step moves a free disc by (u + L·x)Δt."""
+    m = random_assembly(n=20, friction=0.0)
+    m.set_cell_control(strain_rate={"xx": 2e-3, "yy": -1e-3, "xy": 5e-4})
+    for k in range(1, m.n + 1):
+        m.set_velocity(k, 0.0, 0.0, spin=0.0)
+    m.cycle(10)  # the cell deforms; the gas has no contacts
+    assert m.contact_count()[0] == 0
+    m.save(tmp_path / "gas.npz")
+    twin = balldem.Model.load(tmp_path / "gas.npz")
+    k = 7
+    m.set_velocity(k, 0.25, -0.5)
+    slot = m.state.discs.slot_of(k)
+    D = m.state.discs.D
+    x0, y0 = D[L.X, slot], D[L.Y, slot]
+    grad = m.cell.vel_next.copy()  # the next step's L (the controller's, a prescribed rate)
+    from balldem.kernels.cell2d import refresh_total_velocities
+    assert refresh_total_velocities(m.n, D.copy(), m.cell.vel) == 1  # that disc alone
+    assert refresh_total_velocities(twin.n, twin.state.discs.D.copy(), twin.cell.vel) == 0
+    m.cycle(1)
+    twin.cycle(1)
+    dt = m.timestep
+    assert D[L.X, slot] == pytest.approx(x0 + (0.25 + grad[0, 0] * x0 + grad[0, 1] * y0) * dt, rel=1e-13)
+    assert D[L.Y, slot] == pytest.approx(y0 + (-0.5 + grad[1, 0] * x0 + grad[1, 1] * y0) * dt, rel=1e-13)
+    assert (D[L.VX, slot], D[L.VY, slot]) == pytest.approx((0.25, -0.5), rel=1e-12)
+    others = np.arange(m.n) != slot
+    np.testing.assert_array_equal(D[:, :m.n][:, others], twin.state.discs.D[:, :twin.n][:, others])
+
+
+def test_the_compiled_history_reads_the_fluctuations_and_changes_nothing():
+    """The compiled history reads u in the cycle (the motion stores it for the history only):
+    its kinetic energy is the model's after each step, and a run with the history is the
+    same, bit for bit, as one without."""
+    a, b = random_assembly(), random_assembly()
+    for m in (a, b):
+        m.set_cell_control(stress={"xx": 50.0, "yy": 50.0}, strain_rate={"xy": 1e-5 / m.timestep})
+        m.cycle(200)
+    a.start_history()
+    a.cycle(40)
+    energies = []
+    for _ in range(40):
+        b.cycle(1)
+        energies.append(measure.kinetic_energy(b))
+    np.testing.assert_allclose(a.history()["kinetic_energy"], energies, rtol=1e-12)
+    np.testing.assert_array_equal(a.state.discs.D[:, :a.n], b.state.discs.D[:, :b.n])

@@ -9,10 +9,13 @@ PeriTriaxController; also Thornton 2000's periodic cell):
 * disc velocities are **fluctuations** u about the mean field L·x: a disc moves by
   x ← x + (u + L·x)Δt, so every contact sees the relative velocity
   Δu + L·d (d the branch vector, image included), and the damping acts on the
-  fluctuation only (it does not resist the cell's deformation).  The contact pass
-  reads the total velocities w = u + L·x, which the motion keeps beside u: then
-  Δu + L·d = w_j − w_i + L·h·k, and only the pairs across a side (k ≠ 0) have a
-  mean-field term (YADE's form: there the bodies' velocities are total ones);
+  fluctuation only (it does not resist the cell's deformation).  Within a cycle
+  call the state is the total velocity w = u + L·x (YADE's form: there the bodies'
+  velocities are total ones): the contact pass reads it, Δu + L·d = w_j − w_i + L·h·k,
+  so only the pairs across a side (k ≠ 0) have a mean-field term; the motion reads
+  u = w − L·x (:func:`fluctuation`) and stores w; u is written out at the call's end
+  (:func:`write_fluctuations`), and w refilled at its start where u or x were set
+  since (:func:`refresh_total_velocities`);
 * a pair is listed with the **image** k ∈ {−1, 0, 1}² of its second disc, so that
   its branch vector is d = x_j + h·k − x_i: the minimum image, found on a grid in
   fractional coordinates (any shape of cell, sheared or not);
@@ -25,10 +28,12 @@ det h (thesis eq. 4.13), summed per thread in the contact pass; the controller
 """
 
 import numpy as np
-from numba import njit
+from llvmlite import ir
+from numba import njit, types
+from numba.core.extending import intrinsic
 
 from balldem.kernels.contact2d import pair_contact, pair_rows
-from balldem.kernels.layout import (E_CONTACT_DAMPING, E_FRICTION, RADIUS, SPIN, VX, VX_TOTAL, VY, VY_TOTAL, X, X_REF, Y,
+from balldem.kernels.layout import (E_CONTACT_DAMPING, E_FRICTION, FIX_X, FIX_Y, RADIUS, SPIN, VX, VX_TOTAL, VY, VY_TOTAL, X, X_REF, Y,
                                     Y_REF)
 from balldem.kernels.neighbours2d import bin_order, carry_pair_values
 
@@ -73,24 +78,77 @@ def wrap_into_cell(n, D, h):
             D[Y, i] = y - h[1, 0] * f1 - h[1, 1] * f2
 
 
-@njit(cache=True, inline="always", fastmath={"nsz", "contract"})
+@intrinsic
+def fused_multiply_add(typingctx, a, b, c):
+    """a·b + c rounded once (LLVM's ``llvm.fma``), whatever the caller's fast-math flags: the
+    expressions below must round the same in every function that inlines them, and a plain
+    a * b + c is fused or not as the compiler decides, function by function."""
+    sig = types.float64(types.float64, types.float64, types.float64)
+
+    def codegen(context, builder, signature, args):
+        f64 = ir.DoubleType()
+        fn = builder.module.declare_intrinsic("llvm.fma", [f64], ir.FunctionType(f64, [f64, f64, f64]))
+        return builder.call(fn, [context.cast(builder, v, t, types.float64) for v, t in zip(args, signature.args)])
+
+    return sig, codegen
+
+
+@njit(cache=True, inline="always")
 def total_velocity(ux, uy, x, y, l00, l01, l10, l11):
-    """The total velocity w = u + L·x of a disc at x with fluctuation u: what the
-    contact pass reads (the one expression, in the motion and in
-    :func:`total_velocities`, so that a call's start refills the rows bit for bit)."""
-    return ux + (l00 * x + l01 * y), uy + (l10 * x + l11 * y)
+    """The total velocity w = u + L·x of a disc at x with fluctuation u (two fused
+    multiply-adds a component): what the motion stores and the contact pass reads."""
+    return (fused_multiply_add(l01, y, fused_multiply_add(l00, x, ux)),
+            fused_multiply_add(l11, y, fused_multiply_add(l10, x, uy)))
+
+
+@njit(cache=True, inline="always")
+def fluctuation(wx, wy, x, y, l00, l01, l10, l11):
+    """The fluctuation u = w − L·x of a disc at x with total velocity w: how the motion
+    reads a disc's velocity (this one expression, in the motion, :func:`write_fluctuations`
+    and :func:`refresh_total_velocities`, rounded the same in each: a run split into calls
+    goes on as one, bit for bit)."""
+    return (fused_multiply_add(-l01, y, fused_multiply_add(-l00, x, wx)),
+            fused_multiply_add(-l11, y, fused_multiply_add(-l10, x, wy)))
 
 
 @njit(cache=True, fastmath={"nsz", "contract"})
-def total_velocities(n, D, L):
-    """Fills the rows ``VX_TOTAL``, ``VY_TOTAL`` with w = u + L·x, at the start of a
-    cycle call (the positions, velocities or the cell may have been set since)."""
+def refresh_total_velocities(n, D, L):
+    """At the start of a cycle call: where the rows ``VX_TOTAL``, ``VY_TOTAL`` still hold
+    the total velocity of the disc's fluctuation u (VX, VY: ``fluctuation(w) == u`` bit for
+    bit, as :func:`write_fluctuations` left them), they are kept; elsewhere (u or x set since,
+    the disc wrapped into the cell at a rebuild, a file without the rows) w ← u + L·x.
+    Returns how many discs were refilled.
+
+    The motion's state in the cell is w (it reads u = w − L·x and stores w): storing u as
+    well every step would cost two more rows of memory traffic a step (about 2 % of a
+    step at 10⁵ discs, docs/performance.md)."""
+    l00 = L[0, 0]
+    l01 = L[0, 1]
+    l10 = L[1, 0]
+    l11 = L[1, 1]
+    count = 0
+    for i in range(n):
+        ux, uy = fluctuation(D[VX_TOTAL, i], D[VY_TOTAL, i], D[X, i], D[Y, i], l00, l01, l10, l11)
+        if not (ux == D[VX, i] and uy == D[VY, i]):
+            D[VX_TOTAL, i], D[VY_TOTAL, i] = total_velocity(D[VX, i], D[VY, i], D[X, i], D[Y, i], l00, l01, l10, l11)
+            count += 1
+    return count
+
+
+@njit(cache=True, fastmath={"nsz", "contract"})
+def write_fluctuations(n, D, fix, L):
+    """At the end of a cycle call: the fluctuations u = w − L·x into the rows VX, VY (what
+    the user, the writers and the energy guard read), 0 on the fixed components (as the
+    motion makes them)."""
     l00 = L[0, 0]
     l01 = L[0, 1]
     l10 = L[1, 0]
     l11 = L[1, 1]
     for i in range(n):
-        D[VX_TOTAL, i], D[VY_TOTAL, i] = total_velocity(D[VX, i], D[VY, i], D[X, i], D[Y, i], l00, l01, l10, l11)
+        ux, uy = fluctuation(D[VX_TOTAL, i], D[VY_TOTAL, i], D[X, i], D[Y, i], l00, l01, l10, l11)
+        flags = fix[i]
+        D[VX, i] = 0.0 if flags & FIX_X else ux
+        D[VY, i] = 0.0 if flags & FIX_Y else uy
 
 
 @njit(cache=True)

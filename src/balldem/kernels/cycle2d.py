@@ -42,7 +42,8 @@ from numba import njit, prange
 from balldem.kernels.boundary2d import boundary_forces
 from balldem.kernels.cell2d import (
     C_KXX, C_KYY, CONTROL_EVERY, STIFFNESS_EVERY, STRESS, advance_cell, affine_since_build, cell_control, cell_pairs_range,
-    S_WORK, S_XX, S_XY, S_YX, S_YY, image_rows, total_velocities, total_velocity,
+    S_WORK, S_XX, S_XY, S_YX, S_YY, fluctuation, image_rows, refresh_total_velocities, total_velocity,
+    write_fluctuations,
 )
 from balldem.kernels.contact2d import disc_pairs_range, disc_walls, rolling_pairs_range, rolling_walls
 from balldem.kernels.history2d import history_row
@@ -99,7 +100,22 @@ from balldem.kernels.layout import (
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy,
-                  energy, track_energy, xmin, xmax, ymin, ymax, periodic, Lc, Fc, Lp, disc_stress):
+                  energy, track_energy, xmin, xmax, ymin, ymax, periodic, Lc, Fc, Lp, disc_stress, store_u):
+    """:func:`_motion_core` compiled for the box, the cell, and the cell with the
+    fluctuations stored (``store_u``, for the compiled history): each its own loop."""
+    if not periodic:
+        return _motion_core(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, energy, track_energy,
+                            xmin, xmax, ymin, ymax, False, Lc, Fc, Lp, disc_stress, True)
+    if store_u:
+        return _motion_core(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, energy, track_energy,
+                            xmin, xmax, ymin, ymax, True, Lc, Fc, Lp, disc_stress, True)
+    return _motion_core(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, energy, track_energy,
+                        xmin, xmax, ymin, ymax, True, Lc, Fc, Lp, disc_stress, False)
+
+
+@njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+def _motion_core(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy,
+                 energy, track_energy, xmin, xmax, ymin, ymax, periodic, Lc, Fc, Lp, disc_stress, store_u):
     """Central-difference update of discs i0 ≤ i < i1; returns the largest squared
     displacement since the last neighbour build, or −1 − i at a non-finite value of
     disc i (the update stops there), the energy terms, and the first disc whose new
@@ -107,8 +123,9 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
     the update goes on, so the cycle completes).  In a periodic cell (``periodic``)
     the velocities are fluctuations and the discs also follow the cell's mean field,
     x ← x + (u + L·x)Δt, their reference positions with them (so that the rebuild
-    test sees the fluctuations alone; :mod:`balldem.kernels.cell2d`), and the total
-    velocities w = u + L·x of the next contact pass are written beside u.  Returned
+    test sees the fluctuations alone; :mod:`balldem.kernels.cell2d`); the state read and
+    stored is the total velocity w = u + L·x (u = w − L_p·x read with the L of the last
+    step, the contact pass's), and u itself is stored only with ``store_u``.  Returned
     last, the discs' shares of the cell's sums (:func:`~balldem.kernels.cell2d.cell_pairs_range`
     sums the image pairs' shares; x_i the positions of this cycle's contact pass, F_i the
     contact forces): with energy tracking the mean field's power Σ_i F_i·(L_p·x_i)
@@ -151,8 +168,14 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
         D[FX, i] = fx
         D[FY, i] = fy
         D[MOMENT, i] = mz
-        vx = D[VX, i]
-        vy = D[VY, i]
+        if periodic:
+            # the cell's state is the total velocity w (stored by the last motion with its L, the contact pass's)
+            xo = D[X, i]
+            yo = D[Y, i]
+            vx, vy = fluctuation(D[VX_TOTAL, i], D[VY_TOTAL, i], xo, yo, p00, p01, p10, p11)
+        else:
+            vx = D[VX, i]
+            vy = D[VY, i]
         w = D[SPIN, i]
         im = D[INV_MASS, i]
         ax = gx
@@ -170,16 +193,14 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
         nvx = 0.0 if flags & FIX_X else c1 * vx + c2 * (fx * im + ax)
         nvy = 0.0 if flags & FIX_Y else c1 * vy + c2 * (fy * im + ay)
         nw = 0.0 if flags & FIX_SPIN else c1 * w + c2 * mz * D[INV_INERTIA, i]
-        D[VX, i] = nvx
-        D[VY, i] = nvy
+        if store_u:
+            D[VX, i] = nvx
+            D[VY, i] = nvy
         D[SPIN, i] = nw
-        x = D[X, i] + nvx * dt
-        y = D[Y, i] + nvy * dt
         if periodic:
-            xo = D[X, i]
-            yo = D[Y, i]
-            x += (l00 * xo + l01 * yo) * dt
-            y += (l10 * xo + l11 * yo) * dt
+            # the whole velocity u + L·x, as two fused multiply-adds per component
+            x = xo + ((nvx + l00 * xo) + l01 * yo) * dt
+            y = yo + ((nvy + l10 * xo) + l11 * yo) * dt
             if track_energy:
                 power += D[FX, i] * (p00 * xo + p01 * yo) + D[FY, i] * (p10 * xo + p11 * yo)
             if disc_stress:
@@ -188,6 +209,9 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
                 syx += yo * D[FX, i]
                 syy += yo * D[FY, i]
             D[VX_TOTAL, i], D[VY_TOTAL, i] = total_velocity(nvx, nvy, x, y, l00, l01, l10, l11)
+        else:
+            x = D[X, i] + nvx * dt
+            y = D[Y, i] + nvy * dt
         D[X, i] = x
         D[Y, i] = y
         D[ROT, i] += nw * dt
@@ -202,8 +226,8 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
             # the reference position carried by the cell's deformation since the build, F·x_ref
             xr = D[X_REF, i]
             yr = D[Y_REF, i]
-            ddx = x - (f00 * xr + f01 * yr)
-            ddy = y - (f10 * xr + f11 * yr)
+            ddx = (x - f00 * xr) - f01 * yr
+            ddy = (y - f10 * xr) - f11 * yr
         else:
             ddx = x - D[X_REF, i]
             ddy = y - D[Y_REF, i]
@@ -224,7 +248,7 @@ def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, g
     return dmax, e_glob, e_app, e_grav, outside, power, sxx, sxy, syx, syy
 
 
-@njit(cache=True, parallel=True, boundscheck=False, error_model="numpy")
+@njit(cache=True)
 def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary, servo, cell, motion, work, hist):
     """Run up to ``ncycles`` cycles.  Returns (cycles done, status).
 
@@ -250,6 +274,17 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
     ``work.guard``: [0] receives the work the walls did on the discs, every cycle
     (one product per wall: what the energy guard, :mod:`balldem.model.guard`, needs).
     """
+    ran, status = _cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary, servo, cell, motion, work,
+                          hist)
+    if cell.active:
+        write_fluctuations(discs.n, discs.D, discs.fix, cell.vel)
+    return ran, status
+
+
+@njit(cache=True, parallel=True, boundscheck=False, error_model="numpy")
+def _cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary, servo, cell, motion, work, hist):
+    """The cycles of :func:`run_cycles` (which writes out the fluctuations after them, in a
+    periodic cell)."""
     n = discs.n
     D = discs.D
     dtype = discs.type_index
@@ -281,8 +316,12 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
     vold = np.zeros((nb, 2))
     fcell = np.eye(2)  # the periodic cell's deformation since the last neighbour build, h·h_ref⁻¹
     lpass = np.zeros((2, 2))  # the cell's L in this cycle's contact pass (the motion's is the next one)
+    # the fluctuations u (rows VX, VY) are stored every step outside the cell, and inside it only for the
+    # compiled history (which reads them): the cell's state is w (rows VX_TOTAL, VY_TOTAL), whose u
+    # run_cycles writes out at the end of the call
+    store_u = not cell.active or hist.rows.shape[0] > 0
     if cell.active:
-        total_velocities(n, D, cell.vel)
+        refresh_total_velocities(n, D, cell.vel)
     cell_area = 1.0
     # what the contact pass sums for the cell on its control steps: the stress (bit 1) when the cell
     # moves or holds a stress, the stiffnesses (bit 2) when it holds one (the gain)
@@ -355,7 +394,7 @@ def run_cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary,
             i1 = ((t + 1) * n) // nt
             r = _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, motion.local_damping, motion.gx, motion.gy,
                               energy[t], track_energy, motion.xmin, motion.xmax, motion.ymin, motion.ymax,
-                              cell.active, cell.vel, fcell, lpass, flags & 4)
+                              cell.active, cell.vel, fcell, lpass, flags & 4, store_u)
             dmax[t] = r[0]
             eg[t, 0] = r[1]
             eg[t, 1] = r[2]

@@ -11,11 +11,12 @@ to this one; nothing here is imported by code that is dimension-independent.
 
 X, Y, ROT, VX, VY, SPIN, FX, FY, MOMENT, APPLIED_FX, APPLIED_FY, APPLIED_MOMENT, RADIUS, INV_MASS, INV_INERTIA, X_REF, Y_REF = range(17)
 # In a periodic cell VX, VY are the fluctuations u about the mean field L·x (the convention the
-# user reads); the cycle keeps the total velocities u + L·x beside them for the contact pass, so
-# that a pair inside the cell needs no mean-field term (kernels.cell2d).  Unused in a box.
+# user reads, written out at the end of each cycle call); within the cycle the state is the total
+# velocity u + L·x, here, which the contact pass reads, so that a pair inside the cell needs no
+# mean-field term (kernels.cell2d).  Part of the state (checkpointed).  Unused in a box.
 VX_TOTAL, VY_TOTAL = 17, 18
 NFIELDS = 19
-#: the rows of a version-1 state file (before VX_TOTAL, VY_TOTAL: derived, recomputed every cycle call)
+#: the rows of a version-1 state file (before VX_TOTAL, VY_TOTAL: refilled from VX, VY on loading's first cycle)
 NFIELDS_V1 = 17
 
 # Fixity flags (thesis 7.3.2: horizontally/vertically constrained and spin-constrained

@@ -225,7 +225,7 @@ class DiscArrays:
         max_discs = sc.get(meta, "max_discs", "discs")
         if max_discs is not None:
             sc.integer(max_discs, "discs.max_discs", minimum=n)
-        # a file from before the total-velocity rows has NFIELDS_V1 rows (they are derived: the cycle refills them)
+        # a file from before the total-velocity rows has NFIELDS_V1 rows (the first cycle refills them from u)
         given = arrays.get("discs_D") if isinstance(arrays, dict) else None
         rows = given.shape[0] if isinstance(given, np.ndarray) and given.ndim == 2 else L.NFIELDS
         D = sc.array(arrays, "discs_D", np.float64, (L.NFIELDS_V1 if rows == L.NFIELDS_V1 else L.NFIELDS, n))
