@@ -98,6 +98,14 @@ from balldem.kernels.layout import (
 )
 
 
+@njit(cache=True, inline="always")
+def _sign(v):
+    """sign(v) ∈ {−1, 0, 1} as two selects, without branches (numpy's sign branches, and the
+    signs of a packing's small velocities are a coin toss for the branch predictor); 0 for NaN,
+    where numpy's is NaN (the velocity itself is then NaN, and the step stops on it)."""
+    return (1.0 if v > 0.0 else 0.0) - (1.0 if v < 0.0 else 0.0)
+
+
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy,
                   energy, track_energy, xmin, xmax, ymin, ymax, periodic, Lc, Fc, Lp, disc_stress, store_u):
@@ -186,9 +194,9 @@ def _motion_core(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy
             fy += gy / im
             ax = 0.0
             ay = 0.0
-            fx -= local_damping * abs(fx) * np.sign(vx)
-            fy -= local_damping * abs(fy) * np.sign(vy)
-            mz -= local_damping * abs(mz) * np.sign(w)
+            fx -= local_damping * abs(fx) * _sign(vx)
+            fy -= local_damping * abs(fy) * _sign(vy)
+            mz -= local_damping * abs(mz) * _sign(w)
         flags = fix[i]
         nvx = 0.0 if flags & FIX_X else c1 * vx + c2 * (fx * im + ax)
         nvy = 0.0 if flags & FIX_Y else c1 * vy + c2 * (fy * im + ay)
