@@ -563,7 +563,7 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, image, rows, pfs, pfn, KN, KS,
     (:func:`balldem.kernels.contact2d.pair_rows`) with only the sums asked compiled in.
 
     What it sums into ``csum`` for the cell (the rest of each sum is the motion's,
-    :func:`balldem.kernels.cycle2d._motion_range`; the forces on i and j being opposite,
+    :func:`balldem.kernels.cycle2d._cell_motion`; the forces on i and j being opposite,
     Σ_c d ⊗ f = Σ_i x_i ⊗ F_i + Σ_c (h·k) ⊗ f, F_i the contact force on disc i):
 
     * every step, the image pairs' share of the mean field's power Σ f·(L·d), Σ f·(L·h·k);

@@ -107,13 +107,20 @@ def _sign(v):
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
-def _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy,
-                  energy, track_energy, xmin, xmax, ymin, ymax, periodic, Lc, Fc, Lp, disc_stress, store_u):
-    """:func:`_motion_core` compiled for the box, the cell, and the cell with the
-    fluctuations stored (``store_u``, for the compiled history): each its own loop."""
-    if not periodic:
-        return _motion_core(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, energy, track_energy,
-                            xmin, xmax, ymin, ymax, False, Lc, Fc, Lp, disc_stress, True)
+def _box_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, energy, track_energy, xmin, xmax,
+                ymin, ymax):
+    """:func:`_motion_core` outside a periodic cell (its own compiled function, so that the
+    cell's loops do not change how the box's is compiled)."""
+    L = np.zeros((2, 2))
+    return _motion_core(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, energy, track_energy,
+                        xmin, xmax, ymin, ymax, False, L, L, L, 0, True)
+
+
+@njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+def _cell_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, energy, track_energy, xmin, xmax,
+                 ymin, ymax, Lc, Fc, Lp, disc_stress, store_u):
+    """:func:`_motion_core` in a periodic cell, compiled with the fluctuations stored
+    (``store_u``: for the compiled history, which reads them) and without."""
     if store_u:
         return _motion_core(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, energy, track_energy,
                             xmin, xmax, ymin, ymax, True, Lc, Fc, Lp, disc_stress, True)
@@ -400,9 +407,13 @@ def _cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary, se
         for t in prange(nt):
             i0 = (t * n) // nt
             i1 = ((t + 1) * n) // nt
-            r = _motion_range(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, motion.local_damping, motion.gx, motion.gy,
-                              energy[t], track_energy, motion.xmin, motion.xmax, motion.ymin, motion.ymax,
-                              cell.active, cell.vel, fcell, lpass, flags & 4, store_u)
+            if cell.active:
+                r = _cell_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, motion.local_damping, motion.gx, motion.gy,
+                                 energy[t], track_energy, motion.xmin, motion.xmax, motion.ymin, motion.ymax, cell.vel,
+                                 fcell, lpass, flags & 4, store_u)
+            else:
+                r = _box_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, motion.local_damping, motion.gx, motion.gy,
+                                energy[t], track_energy, motion.xmin, motion.xmax, motion.ymin, motion.ymax)
             dmax[t] = r[0]
             eg[t, 0] = r[1]
             eg[t, 1] = r[2]
