@@ -299,3 +299,22 @@ def test_the_compiled_history_reads_the_fluctuations_and_changes_nothing():
         energies.append(measure.kinetic_energy(b))
     np.testing.assert_allclose(a.history()["kinetic_energy"], energies, rtol=1e-12)
     np.testing.assert_array_equal(a.state.discs.D[:, :a.n], b.state.discs.D[:, :b.n])
+
+
+def test_a_run_split_into_calls_with_fixed_discs_goes_on_bit_for_bit():
+    """Split into 60 calls (and 35 rebuilds that wrap discs into the cell), a straining cell with
+    fixed discs is the same, bit for bit, as one call; the fixed discs' fluctuations read 0."""
+    def start():
+        m = random_assembly()
+        m.fix([3, 7, 11], x=True, y=True)
+        m.set_cell_control(stress={"xx": 50.0}, strain_rate={"yy": 2e-5 / m.timestep, "xy": 1e-5 / m.timestep})
+        return m
+
+    whole, split = start(), start()
+    whole.cycle(600)
+    for _ in range(60):
+        split.cycle(10)
+    assert whole.rebuilds > 10
+    np.testing.assert_array_equal(split.state.discs.D[:, :split.n], whole.state.discs.D[:, :whole.n])
+    np.testing.assert_array_equal(whole.discs["vx"][[2, 6, 10]], 0.0)
+    np.testing.assert_array_equal(whole.discs["vy"][[2, 6, 10]], 0.0)
