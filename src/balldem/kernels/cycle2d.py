@@ -106,14 +106,17 @@ def _sign(v):
     return (1.0 if v > 0.0 else 0.0) - (1.0 if v < 0.0 else 0.0)
 
 
+#: the cell matrices the box's motion is given and never reads (a constant: no allocation per call)
+_NO_CELL = np.zeros((2, 2))
+
+
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def _box_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, energy, track_energy, xmin, xmax,
                 ymin, ymax):
     """:func:`_motion_core` outside a periodic cell (its own compiled function, so that the
     cell's loops do not change how the box's is compiled)."""
-    L = np.zeros((2, 2))
     return _motion_core(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, energy, track_energy,
-                        xmin, xmax, ymin, ymax, False, L, L, L, 0, True)
+                        xmin, xmax, ymin, ymax, False, _NO_CELL, _NO_CELL, _NO_CELL, 0, True)
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
