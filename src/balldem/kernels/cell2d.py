@@ -28,11 +28,10 @@ det h (thesis eq. 4.13), summed per thread in the contact pass; the controller
 """
 
 import numpy as np
-from llvmlite import ir
-from numba import njit, types
-from numba.core.extending import intrinsic
+from numba import njit
 
 from balldem.kernels.contact2d import pair_contact, pair_rows
+from balldem.kernels.intrinsics import fused_multiply_add
 from balldem.kernels.layout import (E_CONTACT_DAMPING, E_FRICTION, FIX_X, FIX_Y, RADIUS, SPIN, VX, VX_TOTAL, VY, VY_TOTAL, X, X_REF, Y,
                                     Y_REF)
 from balldem.kernels.neighbours2d import bin_order, carry_pair_values
@@ -76,21 +75,6 @@ def wrap_into_cell(n, D, h):
         if f1 != 0.0 or f2 != 0.0:
             D[X, i] = x - h[0, 0] * f1 - h[0, 1] * f2
             D[Y, i] = y - h[1, 0] * f1 - h[1, 1] * f2
-
-
-@intrinsic
-def fused_multiply_add(typingctx, a, b, c):
-    """a·b + c rounded once (LLVM's ``llvm.fma``), whatever the caller's fast-math flags: the
-    expressions below must round the same in every function that inlines them, and a plain
-    a * b + c is fused or not as the compiler decides, function by function."""
-    sig = types.float64(types.float64, types.float64, types.float64)
-
-    def codegen(context, builder, signature, args):
-        f64 = ir.DoubleType()
-        fn = builder.module.declare_intrinsic("llvm.fma", [f64], ir.FunctionType(f64, [f64, f64, f64]))
-        return builder.call(fn, [context.cast(builder, v, t, types.float64) for v, t in zip(args, signature.args)])
-
-    return sig, codegen
 
 
 @njit(cache=True, inline="always")
