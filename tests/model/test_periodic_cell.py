@@ -193,7 +193,7 @@ def test_stress_sums_by_the_discs_equal_the_pair_sums():
     contact pass's two ways of summing the cell's stress (pair by pair, bit 1, and by the
     discs plus the image pairs, bit 4, used without contact dashpots) agree, on a sheared
     cell with pairs across every side."""
-    from balldem.kernels.cell2d import NSUMS, S_XX, S_YY, cell_pairs_range, image_rows, refresh_total_velocities
+    from balldem.kernels.cell2d import NSUMS, S_XX, S_YY, cell_pairs_range, refresh_total_velocities, split_image_pairs
 
     m = random_assembly(friction=0.3)
     m.set_cell_control(stress={"xx": 200.0, "yy": 200.0}, strain_rate={"xy": 2e-5 / m.timestep})
@@ -206,14 +206,18 @@ def test_stress_sums_by_the_discs_equal_the_pair_sums():
     h = m.cell_matrix
     D[L.VX_TOTAL] = np.nan  # every disc's total velocity refilled for this gradient
     assert refresh_total_velocities(n, D, grad) == n
-    rows = image_rows(n, c.start, c.image)
-    assert 0 < rows.size < n and np.all(np.diff(rows) > 0)  # some rows, in order
+    plain, entries, rows = split_image_pairs(n, c.start, c.pj, c.image)
+    across = np.any(c.image != 0, axis=0)
+    assert 0 < entries.size < c.pj.size and np.all(np.diff(entries) > 0)  # some pairs, in order
+    np.testing.assert_array_equal(entries, np.flatnonzero(across))
+    np.testing.assert_array_equal(rows, np.searchsorted(c.start, entries, side="right") - 1)
+    np.testing.assert_array_equal(plain, np.where(across, -1, c.pj))
     assert abs(h[0, 1]) > 0.01 * h[1, 1]  # the cell is slanted
     out = {}
     for bits in (1, 4):
         F = np.zeros((3, D.shape[1]))
         csum = np.zeros(NSUMS)
-        cell_pairs_range(0, n, D, d.type_index, c.start, c.pj, c.image, rows, c.pfs.copy(), c.pfn.copy(), T.kn, T.ks,
+        cell_pairs_range(0, n, D, d.type_index, c.start, c.pj, c.image, plain, entries, rows, c.pfs.copy(), c.pfn.copy(), T.kn, T.ks,
                          T.mu, T.cohesion, m.timestep, 0.0, F, np.zeros(L.NENERGY), False, 0.5, np.zeros(1, np.int64),
                          h, grad, csum, bits)
         out[bits] = (F, csum)

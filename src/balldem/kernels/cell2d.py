@@ -415,78 +415,77 @@ def affine_since_build(cell, f):
 
 
 @njit(cache=True)
-def image_rows(n, start, image):
-    """The discs, in order, whose row of the half list holds a pair across a side (k ≠ 0):
-    the contact pass runs the rows between them (all but about one in a hundred at 10⁵
-    discs) through the loop of a box, :func:`balldem.kernels.contact2d.pair_rows`."""
+def split_image_pairs(n, start, pj, image):
+    """The half list's pairs across a side (image k ≠ 0) apart from the others: a copy of
+    ``pj`` with those entries −1 (which the box's loop, :func:`balldem.kernels.contact2d.pair_rows`,
+    skips), their list entries and their rows, in the list's order.  About one pair in a
+    hundred at 10⁵ discs; :func:`cell_pairs_range` runs them after the rest."""
     count = 0
-    for i in range(n):
-        for k in range(start[i], start[i + 1]):
-            if image[0, k] != 0 or image[1, k] != 0:
-                count += 1
-                break
+    for k in range(pj.shape[0]):
+        if image[0, k] != 0 or image[1, k] != 0:
+            count += 1
+    plain = pj.copy()
+    entries = np.empty(count, np.int64)
     rows = np.empty(count, np.int64)
     count = 0
     for i in range(n):
         for k in range(start[i], start[i + 1]):
             if image[0, k] != 0 or image[1, k] != 0:
+                plain[k] = -1
+                entries[count] = k
                 rows[count] = i
                 count += 1
-                break
-    return rows
+    return plain, entries, rows
 
 
-@njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+@njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
 def _plain_rows(i0, i1, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH, dt, beta, out, track_energy, overlap_limit,
-                bad, pair_stress, stiffness, acc):
-    """Rows i0 ≤ i < i1 without pairs across a side: the box's loop on the total
-    velocities, compiled for the sums asked (bit 1: the stress, bit 2: the stiffness)."""
+                bad, acc):
+    """The pairs inside the cell (``pj`` with the others −1, :func:`split_image_pairs`) of rows
+    i0 ≤ i < i1: the box's loop on the total velocities, without the cell's sums (each
+    variant its own compiled function, so that the common one compiles as the box's does)."""
+    return pair_rows(i0, i1, VX_TOTAL, VY_TOTAL, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH, dt, beta, out,
+                     track_energy, overlap_limit, bad, False, False, acc)
+
+
+@njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
+def _plain_rows_summing(i0, i1, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH, dt, beta, out, track_energy,
+                        overlap_limit, bad, pair_stress, stiffness, acc):
+    """:func:`_plain_rows` with the sums asked (bit 1: the stress, bit 2: the stiffness)
+    compiled in."""
     if pair_stress:
         if stiffness:
             return pair_rows(i0, i1, VX_TOTAL, VY_TOTAL, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH, dt, beta, out,
                              track_energy, overlap_limit, bad, True, True, acc)
         return pair_rows(i0, i1, VX_TOTAL, VY_TOTAL, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH, dt, beta, out,
                          track_energy, overlap_limit, bad, True, False, acc)
-    if stiffness:
-        return pair_rows(i0, i1, VX_TOTAL, VY_TOTAL, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH, dt, beta, out,
-                         track_energy, overlap_limit, bad, False, True, acc)
     return pair_rows(i0, i1, VX_TOTAL, VY_TOTAL, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH, dt, beta, out,
-                     track_energy, overlap_limit, bad, False, False, acc)
+                     track_energy, overlap_limit, bad, False, True, acc)
 
 
 @njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
-def _image_row(i, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, COH, dt, beta, out, track_energy, overlap_limit,
-               bad, cellmat, sums, acc):
-    """Row i, which holds pairs across a side: d = x_j + h·k − x_i and the relative
-    velocity w_j − w_i + L·h·k (``cellmat``: h and L, eight numbers); ``acc`` as
+def _image_pairs(q0, q1, entries, rows, D, dtype, pj, image, pfs, pfn, KN, KS, MU, COH, dt, beta, out, track_energy,
+                 overlap_limit, bad, cellmat, sums, acc):
+    """The pairs across a side q0 ≤ q < q1 of :func:`split_image_pairs`'s lists (list entry
+    ``entries[q]``, row ``rows[q]``): d = x_j + h·k − x_i and the relative velocity
+    w_j − w_i + L·h·k (``cellmat``: h and L, eight numbers); ``acc`` as
     :func:`balldem.kernels.contact2d.pair_rows`'s with the image pairs' power Σ f·(L·h·k) last."""
     e_fric, e_damp, sxx, sxy, syx, syy, kxx, kyy, kxy, pw = acc
     h00, h01, h10, h11, l00, l01, l10, l11 = cellmat
     pair_stress = sums & 1
     disc_stress = sums & 4
     stiffness = sums & 2
-    k0 = start[i]
-    k1 = start[i + 1]
-    xi = D[X, i]
-    yi = D[Y, i]
-    ri = D[RADIUS, i]
-    vxi = D[VX_TOTAL, i]
-    vyi = D[VY_TOTAL, i]
-    wi = D[SPIN, i]
-    ti = dtype[i]
-    fxi = 0.0
-    fyi = 0.0
-    mi = 0.0
-    for k in range(k0, k1):
+    for q in range(q0, q1):
+        k = entries[q]
+        i = rows[q]
         j = pj[k]
         if j < 0:
-            continue
-        dx = D[X, j] - xi
-        dy = D[Y, j] - yi
+            continue  # never taken: no negative-index wrap-around through j (contact2d.pair_rows)
+        ri = D[RADIUS, i]
         sx = h00 * image[0, k] + h01 * image[1, k]  # the image's shift h·k and velocity L·h·k
         sy = h10 * image[0, k] + h11 * image[1, k]
-        dx += sx
-        dy += sy
+        dx = (D[X, j] - D[X, i]) + sx
+        dy = (D[Y, j] - D[Y, i]) + sy
         ax = l00 * sx + l01 * sy
         ay = l10 * sx + l11 * sy
         rj = D[RADIUS, j]
@@ -497,8 +496,8 @@ def _image_row(i, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, COH, dt, bet
             pfn[k] = 0.0
             continue
         nx, ny, u, kn, ks, fn, fs, fx, fy, fst, ai, aj, de_fric, de_damp = pair_contact(
-            k, j, d2, dx, dy, rs, ri, rj, wi, ti, D[VX_TOTAL, j] - vxi + ax, D[VY_TOTAL, j] - vyi + ay, D,
-            dtype, pfs, pfn, KN, KS, MU, COH, dt, beta, track_energy)
+            k, j, d2, dx, dy, rs, ri, rj, D[SPIN, i], dtype[i], D[VX_TOTAL, j] - D[VX_TOTAL, i] + ax,
+            D[VY_TOTAL, j] - D[VY_TOTAL, i] + ay, D, dtype, pfs, pfn, KN, KS, MU, COH, dt, beta, track_energy)
         e_fric += de_fric
         e_damp += de_damp
         if u > overlap_limit * min(ri, rj):
@@ -506,9 +505,9 @@ def _image_row(i, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, COH, dt, bet
         out[0, j] += fx
         out[1, j] += fy
         out[2, j] -= aj * fst
-        fxi -= fx
-        fyi -= fy
-        mi -= ai * fst
+        out[0, i] -= fx
+        out[1, i] -= fy
+        out[2, i] -= ai * fst
         pw += fx * ax + fy * ay
         if pair_stress:
             ex = fn * nx - fs * ny
@@ -528,23 +527,22 @@ def _image_row(i, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, COH, dt, bet
             an = nx * dy + ny * dx
             at = -ny * dy + nx * dx
             kxy += 0.5 * (kn * an * an + ks * at * at)
-    out[0, i] += fxi
-    out[1, i] += fyi
-    out[2, i] += mi
     return e_fric, e_damp, sxx, sxy, syx, syy, kxx, kyy, kxy, pw
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
-def cell_pairs_range(i0, i1, D, dtype, start, pj, image, rows, pfs, pfn, KN, KS, MU, COH, dt, beta, out, energy,
-                     track_energy, overlap_limit, bad, h, L, csum, sums):
+def cell_pairs_range(i0, i1, D, dtype, start, pj, image, plain_pj, image_entries, image_rows, pfs, pfn, KN, KS, MU,
+                     COH, dt, beta, out, energy, track_energy, overlap_limit, bad, h, L, csum, sums):
     """:func:`balldem.kernels.contact2d.disc_pairs_range` in the periodic cell: the
     branch vector reaches the image of j, d = x_j + h·k − x_i, and the relative velocity
     is that of the total velocities, w_j − w_i + L·h·k, with w = u + L·x the rows
-    ``VX_TOTAL``, ``VY_TOTAL`` (the motion writes them, :func:`total_velocities` at a
+    ``VX_TOTAL``, ``VY_TOTAL`` (the motion writes them, :func:`refresh_total_velocities` at a
     call's start): equal to Δu + L·d (the fluctuations u and the mean field), but a pair
-    inside the cell (k = 0) has no mean-field term, so the rows between those that hold a
-    pair across a side (``rows``, :func:`image_rows`, in order) run the box's loop
-    (:func:`balldem.kernels.contact2d.pair_rows`) with only the sums asked compiled in.
+    inside the cell (k = 0) has no mean-field term.  So the rows i0 ≤ i < i1 run the box's
+    loop (:func:`balldem.kernels.contact2d.pair_rows`) over the pairs inside the cell
+    (``plain_pj``: the list with the others −1), with only the sums asked compiled in, and
+    then the pairs across a side of the same rows (``image_entries``, ``image_rows``,
+    in order; :func:`split_image_pairs`), about one in a hundred at 10⁵ discs.
 
     What it sums into ``csum`` for the cell (the rest of each sum is the motion's,
     :func:`balldem.kernels.cycle2d._cell_motion`; the forces on i and j being opposite,
@@ -560,29 +558,26 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, image, rows, pfs, pfn, KN, KS,
       k_n a_n² + k_s a_t² per component (a_n = n·E_c·d, a_t = t·E_c·d, ½ for xy); see
       :func:`cell_control`.
 
-    The pairs are taken in the list's order whatever the rows' loops, so every sum is
-    the same bit for bit as one loop over the pairs would make it."""
+    Each sum takes the pairs inside the cell in the list's order, then those across a
+    side in theirs; so do the forces on each disc."""
     pair_stress = sums & 1
     stiffness = sums & 2
     # read once: the compiler can't tell the force buffer from h and L, and would reload them after each store
     cellmat = (h[0, 0], h[0, 1], h[1, 0], h[1, 1], L[0, 0], L[0, 1], L[1, 0], L[1, 1])
-    acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    pw = 0.0
-    seg = i0
-    for q in range(np.searchsorted(rows, i0), rows.shape[0]):
-        r = rows[q]
-        if r >= i1:
-            break
-        acc = _plain_rows(seg, r, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH, dt, beta, out, track_energy,
-                          overlap_limit, bad, pair_stress, stiffness, acc)
-        e_fric, e_damp, sxx, sxy, syx, syy, kxx, kyy, kxy, pw = _image_row(
-            r, D, dtype, start, pj, image, pfs, pfn, KN, KS, MU, COH, dt, beta, out, track_energy, overlap_limit, bad,
-            cellmat, sums, (acc[0], acc[1], acc[2], acc[3], acc[4], acc[5], acc[6], acc[7], acc[8], pw))
-        acc = (e_fric, e_damp, sxx, sxy, syx, syy, kxx, kyy, kxy)
-        seg = r + 1
-    e_fric, e_damp, sxx, sxy, syx, syy, kxx, kyy, kxy = _plain_rows(
-        seg, i1, D, dtype, start, pj, pfs, pfn, KN, KS, MU, COH, dt, beta, out, track_energy, overlap_limit, bad,
-        pair_stress, stiffness, acc)
+    zero = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    if pair_stress or stiffness:
+        e_fric, e_damp, sxx, sxy, syx, syy, kxx, kyy, kxy = _plain_rows_summing(
+            i0, i1, D, dtype, start, plain_pj, pfs, pfn, KN, KS, MU, COH, dt, beta, out, track_energy, overlap_limit,
+            bad, pair_stress, stiffness, zero)
+    else:
+        e_fric, e_damp, sxx, sxy, syx, syy, kxx, kyy, kxy = _plain_rows(
+            i0, i1, D, dtype, start, plain_pj, pfs, pfn, KN, KS, MU, COH, dt, beta, out, track_energy, overlap_limit,
+            bad, zero)
+    q0 = np.searchsorted(image_rows, i0)
+    q1 = np.searchsorted(image_rows, i1)
+    e_fric, e_damp, sxx, sxy, syx, syy, kxx, kyy, kxy, pw = _image_pairs(
+        q0, q1, image_entries, image_rows, D, dtype, pj, image, pfs, pfn, KN, KS, MU, COH, dt, beta, out,
+        track_energy, overlap_limit, bad, cellmat, sums, (e_fric, e_damp, sxx, sxy, syx, syy, kxx, kyy, kxy, 0.0))
     csum[S_XX] += sxx
     csum[S_XY] += sxy
     csum[S_YX] += syx

@@ -42,7 +42,7 @@ from numba import njit, prange
 from balldem.kernels.boundary2d import boundary_forces
 from balldem.kernels.cell2d import (
     C_KXX, C_KYY, CONTROL_EVERY, STIFFNESS_EVERY, STRESS, advance_cell, affine_since_build, cell_control, cell_pairs_range,
-    S_WORK, S_XX, S_XY, S_YX, S_YY, fluctuation, image_rows, refresh_total_velocities, total_velocity,
+    S_WORK, S_XX, S_XY, S_YX, S_YY, fluctuation, refresh_total_velocities, split_image_pairs, total_velocity,
     write_fluctuations,
 )
 from balldem.kernels.contact2d import disc_pairs_range, disc_walls, rolling_pairs_range, rolling_walls
@@ -426,7 +426,10 @@ def _cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary, se
         # no contact dashpots: the whole forces are the elastic ones, and the stress sums go by the discs,
         # Σ_i x_i ⊗ F_i in the motion plus the image pairs' Σ (h·k) ⊗ f (bit 4; cell2d.cell_pairs_range)
         cell_sums = cell_sums - 1 + 4
-    rows = image_rows(n, pairs.start, pairs.image) if cell.active else np.zeros(0, np.int64)
+    if cell.active:
+        plain_pj, image_entries, image_rows = split_image_pairs(n, pairs.start, pairs.pj, pairs.image)
+    else:
+        plain_pj, image_entries, image_rows = pairs.pj, np.zeros(0, np.int64), np.zeros(0, np.int64)
     for cyc in range(ncycles):
         # 1. boundary controllers: the servo walls' velocities from the last cycle's forces ...
         if servo.active:
@@ -459,7 +462,7 @@ def _cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary, se
         for t in prange(nt):
             if cell.active:
                 cell_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.image,
-                                 rows, pairs.fs, pairs.fn, KN, KS, MU, COH, dt, motion.beta, F[t], energy[t], track_energy,
+                                 plain_pj, image_entries, image_rows, pairs.fs, pairs.fn, KN, KS, MU, COH, dt, motion.beta, F[t], energy[t], track_energy,
                                  motion.overlap_limit, bad[t:t + 1], cell.h, cell.vel, cell.sums[t], flags)
             else:
                 disc_pairs_range(pairs.chunks[t], pairs.chunks[t + 1], D, dtype, pairs.start, pairs.pj, pairs.fs,
