@@ -545,7 +545,7 @@ def cell_pairs_range(i0, i1, D, dtype, start, pj, image, plain_pj, image_entries
     in order; :func:`split_image_pairs`), about one in a hundred at 10⁵ discs.
 
     What it sums into ``csum`` for the cell (the rest of each sum is the motion's,
-    :func:`balldem.kernels.cycle2d._cell_motion`; the forces on i and j being opposite,
+    :func:`balldem.kernels.motion2d.cell_motion`; the forces on i and j being opposite,
     Σ_c d ⊗ f = Σ_i x_i ⊗ F_i + Σ_c (h·k) ⊗ f, F_i the contact force on disc i):
 
     * every step, the image pairs' share of the mean field's power Σ f·(L·d), Σ f·(L·h·k);

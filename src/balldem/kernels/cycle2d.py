@@ -22,7 +22,7 @@ for it; the Python writers run between calls too, see :mod:`balldem.model.cycle`
    v(t+Δt/2) = [v(t−Δt/2)(1 − αΔt/2) + (F/m + g)Δt] / (1 + αΔt/2),
    x(t+Δt) = x(t) + v(t+Δt/2)Δt, the same for spin with the moment of inertia;
    optionally the local non-viscous damping of PFC/YADE, ``F ← F − α_l |F| sign(v)``
-   per component (Cundall 1987);
+   per component (Cundall 1987); :mod:`balldem.kernels.motion2d`;
 4. walls move with their velocities (prescribed, or the servo's of step 1);
 5. the compiled history writer, when one is attached, records the cycle;
 6. the neighbour list is declared stale when a disc has moved more than half the
@@ -42,37 +42,24 @@ from numba import njit, prange
 from balldem.kernels.boundary2d import boundary_forces
 from balldem.kernels.cell2d import (
     C_KXX, C_KYY, CONTROL_EVERY, STIFFNESS_EVERY, STRESS, advance_cell, affine_since_build, cell_control, cell_pairs_range,
-    S_WORK, S_XX, S_XY, S_YX, S_YY, fluctuation, refresh_total_velocities, split_image_pairs, total_velocity,
+    S_WORK, S_XX, S_XY, S_YX, S_YY, refresh_total_velocities, split_image_pairs,
     write_fluctuations,
 )
 from balldem.kernels.contact2d import disc_pairs_range, disc_walls, rolling_pairs_range, rolling_walls
 from balldem.kernels.history2d import history_row
-from balldem.kernels.intrinsics import float_of_bits, ordered_bits
+from balldem.kernels.motion2d import box_motion, cell_motion
 from balldem.kernels.servo2d import servo_update
 from balldem.kernels.layout import (
-    APPLIED_FX,
-    APPLIED_FY,
-    APPLIED_MOMENT,
     BOUNDARY_COLLAPSED,
     E_APPLIED_WORK,
     E_CELL_WORK,
     E_GLOBAL_DAMPING,
     E_GRAVITY_WORK,
-    FIX_SPIN,
-    FIX_X,
-    FIX_Y,
-    FX,
-    FY,
-    INV_INERTIA,
-    INV_MASS,
-    MOMENT,
     NEEDS_REBUILD,
     NOT_FINITE,
     OK,
     OUTSIDE,
     OVERLAP_TOO_LARGE,
-    ROT,
-    SPIN,
     TOO_FAST,
     VX,
     VX_TOTAL,
@@ -92,251 +79,7 @@ from balldem.kernels.layout import (
     W_XC_REF,
     W_YC,
     W_YC_REF,
-    X,
-    X_REF,
-    Y,
-    Y_REF,
 )
-
-
-@njit(cache=True, inline="always")
-def _sign(v):
-    """sign(v) ∈ {−1, 0, 1} as two selects, without branches (numpy's sign branches, and the
-    signs of a packing's small velocities are a coin toss for the branch predictor); 0 for NaN,
-    where numpy's is NaN (the velocity itself is then NaN, and the step stops on it)."""
-    return (1.0 if v > 0.0 else 0.0) - (1.0 if v < 0.0 else 0.0)
-
-
-#: the cell matrices the box's motion is given and never reads (a constant: no allocation per call)
-_NO_CELL = np.zeros((2, 2))
-
-
-@njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
-def _box_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, energy, track_energy, xmin, xmax,
-                ymin, ymax):
-    """:func:`_motion_core` outside a periodic cell (its own compiled function, so that the
-    cell's loops do not change how the box's is compiled): with energy tracking the loop
-    with its sums (scalar), else the loop without sums, which the compiler vectorises, with
-    the threads' force buffers summed inline for one or two threads and beforehand for more
-    (:func:`_sum_forces`)."""
-    if track_energy:
-        return _motion_core(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, energy, True,
-                            xmin, xmax, ymin, ymax, False, _NO_CELL, _NO_CELL, _NO_CELL, 0, True, -1, True)
-    if nt == 1:
-        return _motion_core(i0, i1, D, fix, F, 1, dt, c1, c2, alpha, local_damping, gx, gy, energy, False,
-                            xmin, xmax, ymin, ymax, False, _NO_CELL, _NO_CELL, _NO_CELL, 0, True, 1, False)
-    if nt == 2:
-        return _motion_core(i0, i1, D, fix, F, 2, dt, c1, c2, alpha, local_damping, gx, gy, energy, False,
-                            xmin, xmax, ymin, ymax, False, _NO_CELL, _NO_CELL, _NO_CELL, 0, True, 2, False)
-    _sum_forces(i0, i1, D, F, nt)
-    return _motion_core(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, energy, False,
-                        xmin, xmax, ymin, ymax, False, _NO_CELL, _NO_CELL, _NO_CELL, 0, True, 0, False)
-
-
-@njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
-def _cell_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, energy, track_energy, xmin, xmax,
-                 ymin, ymax, Lc, Fc, Lp, disc_stress, store_u):
-    """:func:`_motion_core` in a periodic cell: with energy tracking, the discs' stress sums
-    (``disc_stress``) or the fluctuations stored (``store_u``: for the compiled history,
-    which reads them) the loop with its sums (scalar), else the vectorised loop, as
-    :func:`_box_motion`."""
-    if track_energy or disc_stress or store_u:
-        return _motion_core(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, energy, track_energy,
-                            xmin, xmax, ymin, ymax, True, Lc, Fc, Lp, disc_stress, store_u, -1, True)
-    if nt == 1:
-        return _motion_core(i0, i1, D, fix, F, 1, dt, c1, c2, alpha, local_damping, gx, gy, energy, False,
-                            xmin, xmax, ymin, ymax, True, Lc, Fc, Lp, 0, False, 1, False)
-    if nt == 2:
-        return _motion_core(i0, i1, D, fix, F, 2, dt, c1, c2, alpha, local_damping, gx, gy, energy, False,
-                            xmin, xmax, ymin, ymax, True, Lc, Fc, Lp, 0, False, 2, False)
-    _sum_forces(i0, i1, D, F, nt)
-    return _motion_core(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, energy, False,
-                        xmin, xmax, ymin, ymax, True, Lc, Fc, Lp, 0, False, 0, False)
-
-
-@njit(cache=True, boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
-def _sum_forces(i0, i1, D, F, nt):
-    """The forces on discs i0 ≤ i < i1, applied plus every thread's buffer, into the rows
-    FX, FY, MOMENT, the buffers zeroed: one pass a buffer (each vectorised), summed in the
-    order the motion's inline sum takes, (((applied + F₀) + F₁) + …), so the result is the
-    same bit for bit."""
-    for i in range(np.uint64(i0), np.uint64(i1)):
-        D[FX, i] = D[APPLIED_FX, i]
-        D[FY, i] = D[APPLIED_FY, i]
-        D[MOMENT, i] = D[APPLIED_MOMENT, i]
-    for t in range(nt):
-        for i in range(np.uint64(i0), np.uint64(i1)):
-            D[FX, i] += F[t, 0, i]
-            D[FY, i] += F[t, 1, i]
-            D[MOMENT, i] += F[t, 2, i]
-            F[t, 0, i] = 0.0
-            F[t, 1, i] = 0.0
-            F[t, 2, i] = 0.0
-
-
-@njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath={"nsz", "contract"})
-def _motion_core(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy,
-                 energy, track_energy, xmin, xmax, ymin, ymax, periodic, Lc, Fc, Lp, disc_stress, store_u, nforce,
-                 sums):
-    """Central-difference update of discs i0 ≤ i < i1; returns the largest squared
-    displacement since the last neighbour build, or −1 − i at a non-finite value of
-    disc i (the first such disc), the energy terms, and the first disc whose new
-    centre lies outside the working space xmin ≤ x ≤ xmax, ymin ≤ y ≤ ymax (−1: none).
-    Every disc is updated either way, so the cycle completes.  In a periodic cell
-    (``periodic``) the velocities are fluctuations and the discs also follow the cell's mean field,
-    x ← x + (u + L·x)Δt, their reference positions with them (so that the rebuild
-    test sees the fluctuations alone; :mod:`balldem.kernels.cell2d`); the state read and
-    stored is the total velocity w = u + L·x (u = w − L_p·x read with the L of the last
-    step, the contact pass's), and u itself is stored only with ``store_u``.  Returned
-    last, the discs' shares of the cell's sums (:func:`~balldem.kernels.cell2d.cell_pairs_range`
-    sums the image pairs' shares; x_i the positions of this cycle's contact pass, F_i the
-    contact forces): with energy tracking the mean field's power Σ_i F_i·(L_p·x_i)
-    (``Lp`` the L of the contact pass), and with ``disc_stress`` Σ_i x_i ⊗ F_i
-    (xx, xy, yx, yy).
-
-    Compiled as variants, by constants: ``nforce`` 1 or 2 sums that many force buffers
-    inline, 0 reads the forces :func:`_sum_forces` summed into the rows FX, FY, MOMENT, −1
-    sums ``nt`` buffers in a loop; without ``sums`` (no energy, no stress sums, u not
-    stored) the loop has no reduction but the largest displacement (an integer maximum of
-    the bits of the non-negative squares, which orders them as the numbers) and the flag
-    of the two stops (found again after the loop), and no branch, and the compiler
-    vectorises it.  Every variant makes the same arithmetic on each disc, so the state is
-    the same bit for bit whichever runs; the loop's index is unsigned, which removes
-    numba's negative-index wrap-around from every load and store (what kept the loop
-    from vectorising)."""
-    dbits = np.int64(0)
-    flagged = False
-    power = 0.0
-    sxx = 0.0
-    sxy = 0.0
-    syx = 0.0
-    syy = 0.0
-    l00 = Lc[0, 0]
-    l01 = Lc[0, 1]
-    l10 = Lc[1, 0]
-    l11 = Lc[1, 1]
-    p00 = Lp[0, 0]
-    p01 = Lp[0, 1]
-    p10 = Lp[1, 0]
-    p11 = Lp[1, 1]
-    # read once: the compiler can't tell D's stores from Fc, and would reload it for every disc
-    f00 = Fc[0, 0]
-    f01 = Fc[0, 1]
-    f10 = Fc[1, 0]
-    f11 = Fc[1, 1]
-    e_glob = 0.0
-    e_app = 0.0
-    e_grav = 0.0
-    damp = local_damping > 0.0
-    for i in range(np.uint64(i0), np.uint64(i1)):
-        if nforce == 0:
-            fx = D[FX, i]
-            fy = D[FY, i]
-            mz = D[MOMENT, i]
-        else:
-            fx = D[APPLIED_FX, i]
-            fy = D[APPLIED_FY, i]
-            mz = D[APPLIED_MOMENT, i]
-            for t in range(nt if nforce < 0 else nforce):
-                fx += F[t, 0, i]
-                fy += F[t, 1, i]
-                mz += F[t, 2, i]
-                F[t, 0, i] = 0.0
-                F[t, 1, i] = 0.0
-                F[t, 2, i] = 0.0
-            D[FX, i] = fx
-            D[FY, i] = fy
-            D[MOMENT, i] = mz
-        xo = D[X, i]
-        yo = D[Y, i]
-        if periodic:
-            # the cell's state is the total velocity w (stored by the last motion with its L, the contact pass's)
-            vx, vy = fluctuation(D[VX_TOTAL, i], D[VY_TOTAL, i], xo, yo, p00, p01, p10, p11)
-        else:
-            vx = D[VX, i]
-            vy = D[VY, i]
-        w = D[SPIN, i]
-        im = D[INV_MASS, i]
-        ii = D[INV_INERTIA, i]
-        ax = gx
-        ay = gy
-        if damp:
-            # the damping acts on the whole unbalanced force, gravity included
-            fx += gx / im
-            fy += gy / im
-            ax = 0.0
-            ay = 0.0
-            fx -= local_damping * abs(fx) * _sign(vx)
-            fy -= local_damping * abs(fy) * _sign(vy)
-            mz -= local_damping * abs(mz) * _sign(w)
-        flags = fix[i]
-        nvx = 0.0 if flags & FIX_X else c1 * vx + c2 * (fx * im + ax)
-        nvy = 0.0 if flags & FIX_Y else c1 * vy + c2 * (fy * im + ay)
-        nw = 0.0 if flags & FIX_SPIN else c1 * w + c2 * mz * ii
-        if store_u:
-            D[VX, i] = nvx
-            D[VY, i] = nvy
-        D[SPIN, i] = nw
-        if periodic:
-            # the whole velocity u + L·x, as two fused multiply-adds per component
-            x = xo + ((nvx + l00 * xo) + l01 * yo) * dt
-            y = yo + ((nvy + l10 * xo) + l11 * yo) * dt
-            if sums:
-                if track_energy:
-                    power += D[FX, i] * (p00 * xo + p01 * yo) + D[FY, i] * (p10 * xo + p11 * yo)
-                if disc_stress:
-                    sxx += xo * D[FX, i]
-                    sxy += xo * D[FY, i]
-                    syx += yo * D[FX, i]
-                    syy += yo * D[FY, i]
-            D[VX_TOTAL, i], D[VY_TOTAL, i] = total_velocity(nvx, nvy, x, y, l00, l01, l10, l11)
-        else:
-            x = xo + nvx * dt
-            y = yo + nvy * dt
-        D[X, i] = x
-        D[Y, i] = y
-        D[ROT, i] += nw * dt
-        # one flag for both stops (NaN fails every comparison; the bounds are finite, ±1e300 when the
-        # working space is no bound, so an infinite x or y fails it too): which stop, after the loop
-        flagged |= not ((x >= xmin) & (x <= xmax) & (y >= ymin) & (y <= ymax) & (abs(nw) < 1e300))
-        if periodic:
-            # the reference position carried by the cell's deformation since the build, F·x_ref
-            xr = D[X_REF, i]
-            yr = D[Y_REF, i]
-            ddx = (x - f00 * xr) - f01 * yr
-            ddy = (y - f10 * xr) - f11 * yr
-        else:
-            ddx = x - D[X_REF, i]
-            ddy = y - D[Y_REF, i]
-        dbits = max(dbits, ordered_bits(ddx * ddx + ddy * ddy))
-        if sums and track_energy and im > 0.0:
-            mx = 0.5 * (vx + nvx)
-            my = 0.5 * (vy + nvy)
-            mw = 0.5 * (w + nw)
-            m = 1.0 / im
-            inertia = 1.0 / ii
-            # global damping: the α-terms of the update, power α m v² (v at mid-step)
-            e_glob += alpha * (m * (mx * mx + my * my) + inertia * mw * mw) * dt
-            if damp:
-                e_glob += local_damping * (abs((D[FX, i] + m * gx) * mx) + abs((D[FY, i] + m * gy) * my)
-                                           + abs(D[MOMENT, i] * mw)) * dt
-            e_app += (D[APPLIED_FX, i] * mx + D[APPLIED_FY, i] * my + D[APPLIED_MOMENT, i] * mw) * dt
-            e_grav += m * (gx * mx + gy * my) * dt
-    outside = -1
-    if flagged:
-        # the stops, in the loop's order: the first non-finite disc, else the first outside the working space
-        for i in range(i0, i1):
-            x = D[X, i]
-            y = D[Y, i]
-            if not (abs(x) + abs(y) + abs(D[SPIN, i]) < 1e300):
-                return -1.0 - i, e_glob, e_app, e_grav, outside, power, sxx, sxy, syx, syy
-        for i in range(i0, i1):
-            x = D[X, i]
-            y = D[Y, i]
-            if not (x >= xmin and x <= xmax and y >= ymin and y <= ymax):
-                outside = i
-                break
-    return float_of_bits(dbits), e_glob, e_app, e_grav, outside, power, sxx, sxy, syx, syy
 
 
 @njit(cache=True)
@@ -487,11 +230,11 @@ def _cycles(ncycles, discs, pairs, wall_contacts, walls, materials, boundary, se
             i0 = (t * n) // nt
             i1 = ((t + 1) * n) // nt
             if cell.active:
-                r = _cell_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, motion.local_damping, motion.gx, motion.gy,
+                r = cell_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, motion.local_damping, motion.gx, motion.gy,
                                  energy[t], track_energy, motion.xmin, motion.xmax, motion.ymin, motion.ymax, cell.vel,
                                  fcell, lpass, flags & 4, store_u)
             else:
-                r = _box_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, motion.local_damping, motion.gx, motion.gy,
+                r = box_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, motion.local_damping, motion.gx, motion.gy,
                                 energy[t], track_energy, motion.xmin, motion.xmax, motion.ymin, motion.ymax)
             dmax[t] = r[0]
             eg[t, 0] = r[1]
