@@ -54,10 +54,9 @@ def _sign(v):
 @njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath=_FAST)
 def _forces(i, D, F, nt, nforce):
     """The force and moment on disc i, applied plus the threads' buffers (which are zeroed),
-    stored in the rows FX, FY, MOMENT; ``nforce`` (a constant) 1 or 2 sums that many buffers,
-    −1 sums ``nt`` in a loop, 0 reads what :func:`_sum_forces` summed."""
-    if nforce == 0:
-        return D[FX, i], D[FY, i], D[MOMENT, i]
+    stored in the rows FX, FY, MOMENT; ``nforce`` (a constant) 1 or 2 sums that many buffers
+    (unrolled: the loop stays innermost, which its vectorisation needs), −1 sums ``nt`` in a
+    loop."""
     fx = D[APPLIED_FX, i]
     fy = D[APPLIED_FY, i]
     mz = D[APPLIED_MOMENT, i]
@@ -72,26 +71,6 @@ def _forces(i, D, F, nt, nforce):
     D[FY, i] = fy
     D[MOMENT, i] = mz
     return fx, fy, mz
-
-
-@njit(cache=True, boundscheck=False, error_model="numpy", fastmath=_FAST)
-def _sum_forces(i0, i1, D, F, nt):
-    """The forces on discs i0 ≤ i < i1, applied plus every thread's buffer, into the rows
-    FX, FY, MOMENT, the buffers zeroed: one pass a buffer (each vectorised), summed in the
-    order of :func:`_forces`, (((applied + F₀) + F₁) + …), so the result is the same bit for
-    bit.  For three threads and more."""
-    for i in range(np.uint64(i0), np.uint64(i1)):
-        D[FX, i] = D[APPLIED_FX, i]
-        D[FY, i] = D[APPLIED_FY, i]
-        D[MOMENT, i] = D[APPLIED_MOMENT, i]
-    for t in range(nt):
-        for i in range(np.uint64(i0), np.uint64(i1)):
-            D[FX, i] += F[t, 0, i]
-            D[FY, i] += F[t, 1, i]
-            D[MOMENT, i] += F[t, 2, i]
-            F[t, 0, i] = 0.0
-            F[t, 1, i] = 0.0
-            F[t, 2, i] = 0.0
 
 
 @njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath=_FAST)
@@ -164,9 +143,8 @@ def box_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, 
     if nt == 2:
         return _strip_motion(i0, i1, D, fix, F, 2, dt, c1, c2, local_damping, gx, gy, xmin, xmax, ymin, ymax, False,
                              _NO_CELL, _NO_CELL, _NO_CELL, 0, 2)
-    _sum_forces(i0, i1, D, F, nt)
     return _strip_motion(i0, i1, D, fix, F, nt, dt, c1, c2, local_damping, gx, gy, xmin, xmax, ymin, ymax, False,
-                         _NO_CELL, _NO_CELL, _NO_CELL, 0, 0)
+                         _NO_CELL, _NO_CELL, _NO_CELL, 0, -1)
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath=_FAST)
@@ -191,9 +169,8 @@ def cell_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy,
     if nt == 2:
         return _strip_motion(i0, i1, D, fix, F, 2, dt, c1, c2, local_damping, gx, gy, xmin, xmax, ymin, ymax, True,
                              Lc, Fc, Lp, disc_stress, 2)
-    _sum_forces(i0, i1, D, F, nt)
     return _strip_motion(i0, i1, D, fix, F, nt, dt, c1, c2, local_damping, gx, gy, xmin, xmax, ymin, ymax, True,
-                         Lc, Fc, Lp, disc_stress, 0)
+                         Lc, Fc, Lp, disc_stress, -1)
 
 
 @njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath=_FAST)
@@ -259,7 +236,10 @@ def _strip_motion(i0, i1, D, fix, F, nt, dt, c1, c2, local_damping, gx, gy, xmin
                   Lp, disc_stress, nforce):
     """The vectorised form (module docstring), ``periodic`` and ``nforce`` constants; with
     ``disc_stress`` each block's Σ x_i ⊗ F_i is summed between its two loops, disc after
-    disc (scalar, the order of :func:`_summing_motion`)."""
+    disc (scalar, the order of :func:`_summing_motion`).  With three threads and more
+    (``nforce`` −1) the velocities' loop sums the buffers in a loop and stays scalar (a
+    pass a buffer beforehand, vectorised, was slower: 11.2 against 7.4 ns a disc at three
+    buffers); the positions' loop is vectorised still."""
     l00 = Lc[0, 0]
     l01 = Lc[0, 1]
     l10 = Lc[1, 0]
