@@ -101,6 +101,32 @@ def _cell_position(xo, yo, nvx, nvy, dt, l00, l01, l10, l11):
 
 
 @njit(cache=True, inline="always")
+def _cell_matrices(Lc, Lp, Fc):
+    """The cell's matrices as twelve numbers (L of this step, L of the contact pass, the
+    deformation since the build), read once: the compiler can't tell the disc array's stores
+    from them, and would reload them for every disc."""
+    return (Lc[0, 0], Lc[0, 1], Lc[1, 0], Lc[1, 1], Lp[0, 0], Lp[0, 1], Lp[1, 0], Lp[1, 1],
+            Fc[0, 0], Fc[0, 1], Fc[1, 0], Fc[1, 1])
+
+
+@njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath=_FAST)
+def _moved_bits(i, x, y, D, periodic, f00, f01, f10, f11):
+    """The squared displacement of disc i (now at x, y) since the last neighbour build, as
+    :func:`~balldem.kernels.intrinsics.ordered_bits` (an integer maximum of them is the
+    maximum of the squares, and vectorises); in the cell from its reference position carried
+    by the cell's deformation since the build, F·x_ref, so that it is the fluctuations'."""
+    xr = D[X_REF, i]
+    yr = D[Y_REF, i]
+    if periodic:
+        ddx = (x - f00 * xr) - f01 * yr
+        ddy = (y - f10 * xr) - f11 * yr
+    else:
+        ddx = x - xr
+        ddy = y - yr
+    return ordered_bits(ddx * ddx + ddy * ddy)
+
+
+@njit(cache=True, inline="always")
 def _bad(x, y, nw, xmin, xmax, ymin, ymax):
     """One test for both stops (NaN fails every comparison; the bounds are finite, ±1e300
     when the working space is no bound, so an infinite x or y fails it too): which of them,
@@ -109,19 +135,21 @@ def _bad(x, y, nw, xmin, xmax, ymin, ymax):
 
 
 @njit(cache=True)
-def _stops(i0, i1, D, xmin, xmax, ymin, ymax):
-    """After a loop that flagged a disc (:func:`_bad`), in the loop's order: (−1 − i for the
-    first disc with a non-finite position or spin, else 0; the first disc outside the working
-    space, else −1)."""
-    for i in range(i0, i1):
-        if not (abs(D[X, i]) + abs(D[Y, i]) + abs(D[SPIN, i]) < 1e300):
-            return -1.0 - i, -1
-    for i in range(i0, i1):
-        x = D[X, i]
-        y = D[Y, i]
-        if not (x >= xmin and x <= xmax and y >= ymin and y <= ymax):
-            return 0.0, i
-    return 0.0, -1
+def _stops(i0, i1, D, xmin, xmax, ymin, ymax, dbits, flagged):
+    """After a loop over discs i0 ≤ i < i1: (the largest squared displacement, from its bits
+    ``dbits``, or −1 − i for the first disc with a non-finite position or spin; the first disc
+    outside the working space, or −1).  Where the loop flagged a disc (:func:`_bad`) the discs
+    are looked at again, in the loop's order."""
+    if flagged:
+        for i in range(i0, i1):
+            if not (abs(D[X, i]) + abs(D[Y, i]) + abs(D[SPIN, i]) < 1e300):
+                return -1.0 - i, -1
+        for i in range(i0, i1):
+            x = D[X, i]
+            y = D[Y, i]
+            if not (x >= xmin and x <= xmax and y >= ymin and y <= ymax):
+                return float_of_bits(dbits), i
+    return float_of_bits(dbits), -1
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath=_FAST)
@@ -213,21 +241,14 @@ def _block_positions(b0, b1, D, dt, periodic, l00, l01, l10, l11, f00, f01, f10,
             nvy = sv[i - np.uint64(b0)]
             x, y = _cell_position(xo, yo, nvx, nvy, dt, l00, l01, l10, l11)
             D[VX_TOTAL, i], D[VY_TOTAL, i] = total_velocity(nvx, nvy, x, y, l00, l01, l10, l11)
-            # the reference position carried by the cell's deformation since the build, F·x_ref
-            xr = D[X_REF, i]
-            yr = D[Y_REF, i]
-            ddx = (x - f00 * xr) - f01 * yr
-            ddy = (y - f10 * xr) - f11 * yr
         else:
             x = xo + D[VX, i] * dt
             y = yo + D[VY, i] * dt
-            ddx = x - D[X_REF, i]
-            ddy = y - D[Y_REF, i]
         D[X, i] = x
         D[Y, i] = y
         D[ROT, i] += nw * dt
         flagged |= _bad(x, y, nw, xmin, xmax, ymin, ymax)
-        dbits = max(dbits, ordered_bits(ddx * ddx + ddy * ddy))
+        dbits = max(dbits, _moved_bits(i, x, y, D, periodic, f00, f01, f10, f11))
     return dbits, flagged
 
 
@@ -240,18 +261,7 @@ def _strip_motion(i0, i1, D, fix, F, nt, dt, c1, c2, local_damping, gx, gy, xmin
     (``nforce`` −1) the velocities' loop sums the buffers in a loop and stays scalar (a
     pass a buffer beforehand, vectorised, was slower: 11.2 against 7.4 ns a disc at three
     buffers); the positions' loop is vectorised still."""
-    l00 = Lc[0, 0]
-    l01 = Lc[0, 1]
-    l10 = Lc[1, 0]
-    l11 = Lc[1, 1]
-    p00 = Lp[0, 0]
-    p01 = Lp[0, 1]
-    p10 = Lp[1, 0]
-    p11 = Lp[1, 1]
-    f00 = Fc[0, 0]
-    f01 = Fc[0, 1]
-    f10 = Fc[1, 0]
-    f11 = Fc[1, 1]
+    l00, l01, l10, l11, p00, p01, p10, p11, f00, f01, f10, f11 = _cell_matrices(Lc, Lp, Fc)
     su = np.empty(BLOCK)
     sv = np.empty(BLOCK)
     dbits = np.int64(0)
@@ -274,12 +284,7 @@ def _strip_motion(i0, i1, D, fix, F, nt, dt, c1, c2, local_damping, gx, gy, xmin
                 syy += yo * D[FY, i]
         dbits, flagged = _block_positions(b0, b1, D, dt, periodic, l00, l01, l10, l11, f00, f01, f10, f11, xmin, xmax,
                                           ymin, ymax, su, sv, dbits, flagged)
-    dmax = float_of_bits(dbits)
-    outside = -1
-    if flagged:
-        bad, outside = _stops(i0, i1, D, xmin, xmax, ymin, ymax)
-        if bad < 0.0:
-            dmax = bad
+    dmax, outside = _stops(i0, i1, D, xmin, xmax, ymin, ymax, dbits, flagged)
     return dmax, 0.0, 0.0, 0.0, outside, 0.0, sxx, sxy, syx, syy
 
 
@@ -295,19 +300,7 @@ def _summing_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx,
     sxy = 0.0
     syx = 0.0
     syy = 0.0
-    l00 = Lc[0, 0]
-    l01 = Lc[0, 1]
-    l10 = Lc[1, 0]
-    l11 = Lc[1, 1]
-    p00 = Lp[0, 0]
-    p01 = Lp[0, 1]
-    p10 = Lp[1, 0]
-    p11 = Lp[1, 1]
-    # read once: the compiler can't tell D's stores from Fc, and would reload it for every disc
-    f00 = Fc[0, 0]
-    f01 = Fc[0, 1]
-    f10 = Fc[1, 0]
-    f11 = Fc[1, 1]
+    l00, l01, l10, l11, p00, p01, p10, p11, f00, f01, f10, f11 = _cell_matrices(Lc, Lp, Fc)
     e_glob = 0.0
     e_app = 0.0
     e_grav = 0.0
@@ -339,20 +332,14 @@ def _summing_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx,
                 syx += yo * D[FX, i]
                 syy += yo * D[FY, i]
             D[VX_TOTAL, i], D[VY_TOTAL, i] = total_velocity(nvx, nvy, x, y, l00, l01, l10, l11)
-            xr = D[X_REF, i]
-            yr = D[Y_REF, i]
-            ddx = (x - f00 * xr) - f01 * yr
-            ddy = (y - f10 * xr) - f11 * yr
         else:
             x = xo + nvx * dt
             y = yo + nvy * dt
-            ddx = x - D[X_REF, i]
-            ddy = y - D[Y_REF, i]
         D[X, i] = x
         D[Y, i] = y
         D[ROT, i] += nw * dt
         flagged |= _bad(x, y, nw, xmin, xmax, ymin, ymax)
-        dbits = max(dbits, ordered_bits(ddx * ddx + ddy * ddy))
+        dbits = max(dbits, _moved_bits(i, x, y, D, periodic, f00, f01, f10, f11))
         if track_energy and im > 0.0:
             mx = 0.5 * (vx + nvx)
             my = 0.5 * (vy + nvy)
@@ -366,10 +353,5 @@ def _summing_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx,
                                            + abs(D[MOMENT, i] * mw)) * dt
             e_app += (D[APPLIED_FX, i] * mx + D[APPLIED_FY, i] * my + D[APPLIED_MOMENT, i] * mw) * dt
             e_grav += m * (gx * mx + gy * my) * dt
-    dmax = float_of_bits(dbits)
-    outside = -1
-    if flagged:
-        bad, outside = _stops(i0, i1, D, xmin, xmax, ymin, ymax)
-        if bad < 0.0:
-            dmax = bad
+    dmax, outside = _stops(i0, i1, D, xmin, xmax, ymin, ymax, dbits, flagged)
     return dmax, e_glob, e_app, e_grav, outside, power, sxx, sxy, syx, syy
