@@ -165,14 +165,8 @@ def box_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, 
     if track_energy:
         return _summing_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, True, xmin, xmax,
                                ymin, ymax, False, _NO_CELL, _NO_CELL, _NO_CELL, 0, True)
-    if nt == 1:
-        return _strip_motion(i0, i1, D, fix, F, 1, dt, c1, c2, local_damping, gx, gy, xmin, xmax, ymin, ymax, False,
-                             _NO_CELL, _NO_CELL, _NO_CELL, 0, 1)
-    if nt == 2:
-        return _strip_motion(i0, i1, D, fix, F, 2, dt, c1, c2, local_damping, gx, gy, xmin, xmax, ymin, ymax, False,
-                             _NO_CELL, _NO_CELL, _NO_CELL, 0, 2)
-    return _strip_motion(i0, i1, D, fix, F, nt, dt, c1, c2, local_damping, gx, gy, xmin, xmax, ymin, ymax, False,
-                         _NO_CELL, _NO_CELL, _NO_CELL, 0, -1)
+    return _strip_for_threads(i0, i1, D, fix, F, nt, dt, c1, c2, local_damping, gx, gy, xmin, xmax, ymin, ymax, False,
+                              _NO_CELL, _NO_CELL, _NO_CELL, 0)
 
 
 @njit(cache=True, boundscheck=False, error_model="numpy", fastmath=_FAST)
@@ -191,13 +185,22 @@ def cell_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy,
     if track_energy or store_u:
         return _summing_motion(i0, i1, D, fix, F, nt, dt, c1, c2, alpha, local_damping, gx, gy, track_energy, xmin,
                                xmax, ymin, ymax, True, Lc, Fc, Lp, disc_stress, store_u)
+    return _strip_for_threads(i0, i1, D, fix, F, nt, dt, c1, c2, local_damping, gx, gy, xmin, xmax, ymin, ymax, True,
+                              Lc, Fc, Lp, disc_stress)
+
+
+@njit(cache=True, inline="always", boundscheck=False, error_model="numpy", fastmath=_FAST)
+def _strip_for_threads(i0, i1, D, fix, F, nt, dt, c1, c2, local_damping, gx, gy, xmin, xmax, ymin, ymax, periodic, Lc,
+                       Fc, Lp, disc_stress):
+    """:func:`_strip_motion` compiled for the number of force buffers: one and two summed
+    inline (constants), more in a loop."""
     if nt == 1:
-        return _strip_motion(i0, i1, D, fix, F, 1, dt, c1, c2, local_damping, gx, gy, xmin, xmax, ymin, ymax, True,
-                             Lc, Fc, Lp, disc_stress, 1)
+        return _strip_motion(i0, i1, D, fix, F, 1, dt, c1, c2, local_damping, gx, gy, xmin, xmax, ymin, ymax,
+                             periodic, Lc, Fc, Lp, disc_stress, 1)
     if nt == 2:
-        return _strip_motion(i0, i1, D, fix, F, 2, dt, c1, c2, local_damping, gx, gy, xmin, xmax, ymin, ymax, True,
-                             Lc, Fc, Lp, disc_stress, 2)
-    return _strip_motion(i0, i1, D, fix, F, nt, dt, c1, c2, local_damping, gx, gy, xmin, xmax, ymin, ymax, True,
+        return _strip_motion(i0, i1, D, fix, F, 2, dt, c1, c2, local_damping, gx, gy, xmin, xmax, ymin, ymax,
+                             periodic, Lc, Fc, Lp, disc_stress, 2)
+    return _strip_motion(i0, i1, D, fix, F, nt, dt, c1, c2, local_damping, gx, gy, xmin, xmax, ymin, ymax, periodic,
                          Lc, Fc, Lp, disc_stress, -1)
 
 
